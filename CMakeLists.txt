@@ -1,0 +1,46 @@
+cmake_minimum_required(VERSION 3.25)
+project(esplab VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(ESPLAB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(ESPLAB_BENCHMARKS "Build the Google Benchmark programs" ON)
+
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(PNG REQUIRED)
+find_package(GTest REQUIRED)
+
+# Warnings as errors for the project's own code only (third-party headers are SYSTEM).
+add_library(esplab_warnings INTERFACE)
+target_compile_options(esplab_warnings INTERFACE -Wall -Wextra -Wpedantic -Werror
+  -Wno-error=deprecated-declarations)
+if(ESPLAB_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+set(ESPLAB_DATA_DIR "${CMAKE_SOURCE_DIR}/data")
+
+add_subdirectory(common)
+add_subdirectory(input)
+add_subdirectory(esp)
+add_subdirectory(tracks)
+add_subdirectory(physics)
+add_subdirectory(game)
+
+enable_testing()
+add_subdirectory(tests)
+if(ESPLAB_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(benchmarks)
+endif()

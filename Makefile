@@ -1,0 +1,46 @@
+# Thin wrapper: the real build is CMake. `make run` and `make test` are the README's quick start.
+SHELL := /bin/bash
+JOBS ?= $(shell nproc)
+BUILD ?= build
+SAN_BUILD ?= build-sanitize
+
+# Debian 12 packages the build, the tests and the reports need.
+DEB_PACKAGES := build-essential cmake pkg-config libbullet-dev libeigen3-dev nlohmann-json3-dev \
+  libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev libpng-dev libsqlite3-dev libevdev-dev \
+  libmatio-dev libegl-dev libgles-dev libegl-mesa0 libplplot-dev python3-scipy libcairo2-dev
+
+.PHONY: deps build test test-sanitize run bench clean
+
+deps:
+	@missing=$$(for p in $(DEB_PACKAGES); do \
+	  dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q '^install ok installed' || echo $$p; done); \
+	if [ -n "$$missing" ]; then \
+	  echo "Installing missing Debian packages: $$missing"; \
+	  SUDO=$$( [ "$$(id -u)" = 0 ] || echo sudo ); \
+	  $$SUDO apt-get update -qq && \
+	  DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq $$missing >/dev/null; \
+	fi
+
+$(BUILD)/CMakeCache.txt:
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release
+
+build: deps $(BUILD)/CMakeCache.txt
+	cmake --build $(BUILD) -j $(JOBS)
+
+test: build
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+
+test-sanitize: deps
+	cmake -S . -B $(SAN_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DESPLAB_SANITIZE=ON -DESPLAB_BENCHMARKS=OFF
+	cmake --build $(SAN_BUILD) -j $(JOBS)
+	cd $(SAN_BUILD) && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
+	  ctest --output-on-failure -j $(JOBS)
+
+run: build
+	./$(BUILD)/esplab car-test
+
+bench: build
+	./$(BUILD)/esplab bench
+
+clean:
+	rm -rf $(BUILD) $(SAN_BUILD)

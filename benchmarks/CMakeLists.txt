@@ -1,0 +1,7 @@
+# Speed and memory targets are measured here, never in timed unit tests.
+file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp)
+foreach(src ${BENCH_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE esplab_game benchmark::benchmark benchmark::benchmark_main esplab_warnings)
+endforeach()

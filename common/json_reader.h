@@ -1,0 +1,147 @@
+#pragma once
+// Checked reading of JSON settings files. Every value is read through a JsonReader, which knows
+// the file name and the key path, so an error says exactly where the problem is. Keys a reader
+// was never asked for are reported as unknown (a typo in a key must not silently fall back to
+// the default).
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "common/load_error.h"
+
+namespace esplab {
+
+using Json = nlohmann::json;
+
+// Parses a whole JSON file; throws LoadError with the line/column of a syntax error.
+inline Json parseJsonFile(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw LoadError(path, "", "cannot open file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  try {
+    return Json::parse(ss.str());
+  } catch (const Json::parse_error& e) {
+    throw LoadError(path, "", std::string("invalid JSON: ") + e.what());
+  }
+}
+
+class JsonReader {
+ public:
+  JsonReader(const Json& node, std::string file, std::string path = "")
+      : node_(node), file_(std::move(file)), path_(std::move(path)) {
+    if (!node_.is_object()) fail("", "expected an object");
+  }
+
+  bool has(const std::string& key) const { return node_.contains(key); }
+  const std::string& file() const { return file_; }
+  std::string keyPath(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+
+  [[noreturn]] void fail(const std::string& key, const std::string& reason) const {
+    throw LoadError(file_, key.empty() ? path_ : keyPath(key), reason);
+  }
+
+  // Optional number: keeps `value` (the default) when the key is absent.
+  void number(const std::string& key, double& value, double min, double max) {
+    used_.insert(key);
+    if (!has(key)) return;
+    value = checkedNumber(key, node_.at(key), min, max);
+  }
+  double requiredNumber(const std::string& key, double min, double max) {
+    used_.insert(key);
+    if (!has(key)) fail(key, "missing required key");
+    return checkedNumber(key, node_.at(key), min, max);
+  }
+  void integer(const std::string& key, int& value, int min, int max) {
+    used_.insert(key);
+    if (!has(key)) return;
+    const Json& v = node_.at(key);
+    if (!v.is_number_integer()) fail(key, "expected an integer");
+    const long long x = v.get<long long>();
+    if (x < min || x > max)
+      fail(key, "value " + std::to_string(x) + " out of range [" + std::to_string(min) + ", " +
+                    std::to_string(max) + "]");
+    value = static_cast<int>(x);
+  }
+  void boolean(const std::string& key, bool& value) {
+    used_.insert(key);
+    if (!has(key)) return;
+    if (!node_.at(key).is_boolean()) fail(key, "expected true or false");
+    value = node_.at(key).get<bool>();
+  }
+  void string(const std::string& key, std::string& value) {
+    used_.insert(key);
+    if (!has(key)) return;
+    if (!node_.at(key).is_string()) fail(key, "expected a string");
+    value = node_.at(key).get<std::string>();
+  }
+  // One of a fixed set of names.
+  void choice(const std::string& key, std::string& value, const std::vector<std::string>& allowed) {
+    string(key, value);
+    for (const auto& a : allowed)
+      if (a == value) return;
+    std::string list;
+    for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+    fail(key, "'" + value + "' is not one of: " + list);
+  }
+  // Array of numbers, each within [min, max]; optional.
+  void numbers(const std::string& key, std::vector<double>& values, double min, double max,
+               size_t min_count = 0) {
+    used_.insert(key);
+    if (!has(key)) return;
+    const Json& v = node_.at(key);
+    if (!v.is_array()) fail(key, "expected an array of numbers");
+    if (v.size() < min_count) fail(key, "expected at least " + std::to_string(min_count) + " values");
+    values.clear();
+    for (size_t i = 0; i < v.size(); ++i)
+      values.push_back(checkedNumber(key + "[" + std::to_string(i) + "]", v[i], min, max));
+  }
+  // Nested object; absent key gives an empty object so defaults apply.
+  JsonReader object(const std::string& key) {
+    used_.insert(key);
+    static const Json empty = Json::object();
+    if (!has(key)) return JsonReader(empty, file_, keyPath(key));
+    if (!node_.at(key).is_object()) fail(key, "expected an object");
+    return JsonReader(node_.at(key), file_, keyPath(key));
+  }
+  const Json& raw(const std::string& key) {
+    used_.insert(key);
+    return node_.at(key);
+  }
+  // Marks keys that are documentation only ("comment", "_unconfirmed", …).
+  void ignore(const std::string& key) { used_.insert(key); }
+
+  // Call after reading: any key not asked for is an error (catches typos).
+  void rejectUnknownKeys() const {
+    for (auto it = node_.begin(); it != node_.end(); ++it) {
+      const std::string& k = it.key();
+      if (!k.empty() && k[0] == '_') continue;  // "_comment", "_source": documentation keys
+      if (!used_.count(k)) fail(k, "unknown key");
+    }
+  }
+
+ private:
+  double checkedNumber(const std::string& key, const Json& v, double min, double max) const {
+    if (!v.is_number()) fail(key, "expected a number");
+    const double x = v.get<double>();
+    if (!std::isfinite(x)) fail(key, "not a finite number");
+    if (x < min || x > max) {
+      std::ostringstream os;
+      os << "value " << x << " out of range [" << min << ", " << max << "]";
+      fail(key, os.str());
+    }
+    return x;
+  }
+
+  const Json& node_;
+  std::string file_;
+  std::string path_;
+  std::set<std::string> used_;
+};
+
+}  // namespace esplab

@@ -1,0 +1,109 @@
+#include "esp/controller.h"
+
+#include <algorithm>
+
+namespace esp {
+namespace {
+constexpr double kBrakingPedal = 0.02;   // brake pedal above this counts as braking [-]
+constexpr double kTimeTolerance = 1e-7;  // ECU schedule slack for accumulated tick time [s]
+}  // namespace
+
+Controller::Controller(const VehicleParams& vehicle, const ModeSettings& mode,
+                       const SensorSettings& sensors)
+    : vehicle_(vehicle),
+      mode_(mode),
+      sensors_(sensors),
+      estimator_(vehicle, mode.estimator),
+      abs_(mode.abs),
+      tcs_(mode.tcs),
+      yaw_(vehicle, mode.esp) {}
+
+void Controller::setMode(const ModeSettings& mode) {
+  mode_ = mode;
+  estimator_.setSettings(mode.estimator);
+  abs_.setSettings(mode.abs);
+  tcs_.setSettings(mode.tcs);
+  yaw_.setSettings(mode.esp);
+  if (!mode.abs.enabled) brake_factor_ = {1, 1, 1, 1};
+  if (!mode.tcs.enabled && !mode.esp.enabled) {
+    active_brake_ = {};
+    engine_active_ = false;
+    engine_scale_ = 1;
+  }
+}
+
+const ActuatorDemand& Controller::update(const SensorFrame& truth) {
+  const SensorFrame measured = sensors_.measure(truth);
+  const double period = 1.0 / mode_.ecu_rate_hz;
+  if (!started_ || truth.time_s >= next_ecu_time_s_ - kTimeTolerance) {
+    const double dt = started_ ? std::clamp(truth.time_s - last_ecu_time_s_, 1e-4, 0.1) : period;
+    runEcu(measured, dt);
+    next_ecu_time_s_ = started_ ? next_ecu_time_s_ + period : truth.time_s + period;
+    if (next_ecu_time_s_ <= truth.time_s) next_ecu_time_s_ = truth.time_s + period;
+    last_ecu_time_s_ = truth.time_s;
+    started_ = true;
+  }
+  // Held interventions applied to the driver's pedals of this tick; the pedal is copied, not
+  // multiplied by 1, when the engine is not reduced.
+  demand_.accel_pedal = engine_active_ ? truth.accel_pedal * engine_scale_ : truth.accel_pedal;
+  demand_.brake_factor = brake_factor_;
+  demand_.active_brake = active_brake_;
+  return demand_;
+}
+
+void Controller::runEcu(const SensorFrame& m, double dt) {
+  ++telemetry_.ecu_ticks;
+  Estimator::Context context;
+  context.abs_active = abs_.anyActive();
+  context.at_limit = context.abs_active || tcs_.engineActive() || yaw_.momentDemand() != 0;
+  context.braking = braking_ || m.brake_pedal > kBrakingPedal;
+  const VehicleEstimate& est = estimator_.update(m, dt, context);
+
+  tcs_.update(m, est, dt);
+  yaw_.update(m, est, dt);  // disabled: only computes the reference for telemetry
+
+  std::array<double, 4> controller_brake{};
+  std::array<double, 4> request{};
+  for (int i = 0; i < 4; ++i) {
+    controller_brake[i] = tcs_.activeBrake()[i] + yaw_.activeBrake()[i];
+    request[i] = std::min(1.0, m.brake_pedal + controller_brake[i]);
+  }
+  abs_.update(request, est, dt);
+
+  braking_ = false;
+  for (int i = 0; i < 4; ++i) {
+    const double wanted = m.brake_pedal + controller_brake[i];
+    if (abs_.active(i) && wanted > 0) {
+      // Scale driver and controller brake alike so their sum is the ABS pressure.
+      const double factor = std::min(1.0, abs_.pressure()[i] / wanted);
+      brake_factor_[i] = factor;
+      active_brake_[i] = controller_brake[i] * factor;
+    } else {
+      brake_factor_[i] = 1.0;
+      active_brake_[i] = controller_brake[i];
+    }
+    braking_ = braking_ || controller_brake[i] > 0;
+  }
+  engine_active_ = tcs_.engineActive() || yaw_.engineActive();
+  engine_scale_ = engine_active_ ? std::min(tcs_.engineScale(), yaw_.engineScale()) : 1.0;
+
+  Telemetry& t = telemetry_;
+  for (int i = 0; i < 4; ++i) {
+    t.abs_active[i] = abs_.active(i);
+    t.abs_phase[i] = abs_.phase(i);
+    t.tcs_active[i] = tcs_.active(i);
+    t.esp_active[i] = yaw_.active(i);
+    t.wheel_slip[i] = est.wheel_slip[i];
+  }
+  t.yaw_rate_ref_radps = yaw_.yawRateRef();
+  t.yaw_rate_error_radps = yaw_.yawRateError();
+  t.speed_est_mps = est.speed_mps;
+  t.beta_est_rad = est.beta_rad;
+  t.mu_est = est.mu;
+  t.yaw_moment_demand_nm = yaw_.momentDemand();
+  t.steer_state = yaw_.steerState();
+  t.engine_intervention = engine_active_;
+  t.engine_scale = engine_scale_;
+}
+
+}  // namespace esp

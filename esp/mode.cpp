@@ -1,0 +1,182 @@
+#include "esp/mode.h"
+
+#include <cmath>
+#include <functional>
+#include <numbers>
+#include <stdexcept>
+
+namespace esp {
+namespace {
+
+constexpr double kDegPerRad = 180.0 / std::numbers::pi;
+constexpr double kPctPerUnit = 100.0;
+
+// One description of every field serves both directions (load and save), so the file format
+// and the `--json` output cannot drift apart. `scale` converts SI to the unit in the key;
+// min/max are in the key's unit.
+class ModeLoader {
+ public:
+  explicit ModeLoader(esplab::JsonReader& reader) : reader_(reader) {}
+  void number(const char* key, double& si, double scale, double min, double max) {
+    double v = si * scale;
+    reader_.number(key, v, min, max);
+    si = v / scale;
+  }
+  void flag(const char* key, bool& value) { reader_.boolean(key, value); }
+  void group(const char* key, const std::function<void(ModeLoader&)>& body) {
+    esplab::JsonReader sub = reader_.object(key);
+    ModeLoader inner(sub);
+    body(inner);
+    sub.rejectUnknownKeys();
+  }
+  esplab::JsonReader& reader() { return reader_; }
+
+ private:
+  esplab::JsonReader& reader_;
+};
+
+class ModeWriter {
+ public:
+  explicit ModeWriter(esplab::Json& out) : out_(out) {}
+  void number(const char* key, double& si, double scale, double, double) {
+    // Round off the unit conversion's last bits so 0.16 is written as 16, not 16.000000000000004.
+    out_[key] = std::round(si * scale * 1e9) / 1e9;
+  }
+  void flag(const char* key, bool& value) { out_[key] = value; }
+  void group(const char* key, const std::function<void(ModeWriter&)>& body) {
+    esplab::Json sub = esplab::Json::object();
+    ModeWriter inner(sub);
+    body(inner);
+    out_[key] = sub;
+  }
+
+ private:
+  esplab::Json& out_;
+};
+
+template <class V>
+void visitFields(ModeSettings& m, V& v) {
+  v.number("ecu_rate_hz", m.ecu_rate_hz, 1, 10, 1000);
+  v.group("estimator", [&](V& g) {
+    EstimatorSettings& e = m.estimator;
+    g.number("nominal_mu_ratio", e.nominal_mu, 1, 0.05, 1.5);
+    g.number("min_mu_ratio", e.min_mu, 1, 0.02, 1.5);
+    g.number("mu_recovery_per_s", e.mu_recovery_per_s, 1, 0, 10);
+    g.number("mu_tracking_tau_s", e.mu_tracking_tau_s, 1, 0.005, 5);
+    g.number("speed_slope_margin_mps2", e.speed_slope_margin_mps2, 1, 0, 5);
+    g.number("beta_leak_tau_s", e.beta_leak_tau_s, 1, 0.05, 100);
+  });
+  v.group("abs", [&](V& g) {
+    AbsSettings& a = m.abs;
+    g.flag("enabled", a.enabled);
+    g.number("slip_release_pct", a.slip_release, kPctPerUnit, 2, 60);
+    g.number("slip_reapply_pct", a.slip_reapply, kPctPerUnit, 0, 60);
+    g.number("wheel_decel_threshold_mps2", a.wheel_decel_threshold_mps2, 1, 5, 200);
+    g.number("wheel_accel_threshold_mps2", a.wheel_accel_threshold_mps2, 1, 0, 200);
+    g.number("pressure_drop_per_s", a.pressure_drop_per_s, 1, 0.5, 100);
+    g.number("pressure_fast_rise_per_s", a.pressure_fast_rise_per_s, 1, 0.1, 100);
+    g.number("pressure_slow_rise_per_s", a.pressure_slow_rise_per_s, 1, 0.05, 100);
+    g.number("fast_rise_fraction_ratio", a.fast_rise_fraction, 1, 0, 1);
+    g.number("hold_time_s", a.hold_time_s, 1, 0, 1);
+    g.number("hydraulic_lag_s", a.hydraulic_lag_s, 1, 0, 0.5);
+    g.number("min_speed_mps", a.min_speed_mps, 1, 0, 20);
+    g.number("exit_time_s", a.exit_time_s, 1, 0, 5);
+    g.flag("rear_select_low", a.rear_select_low);
+    g.flag("yaw_moment_buildup_delay", a.yaw_moment_buildup_delay);
+    g.number("yaw_buildup_offset_ratio", a.yaw_buildup_offset, 1, 0, 1);
+    g.number("yaw_buildup_rate_per_s", a.yaw_buildup_rate_per_s, 1, 0, 100);
+  });
+  v.group("tcs", [&](V& g) {
+    TcsSettings& t = m.tcs;
+    g.flag("enabled", t.enabled);
+    g.number("slip_target_pct", t.slip_target, kPctPerUnit, 2, 35);
+    g.number("min_slip_speed_mps", t.min_slip_speed_mps, 1, 0, 5);
+    g.number("engine_kp_ratio", t.engine_kp, 1, 0, 100);
+    g.number("engine_ki_per_s", t.engine_ki_per_s, 1, 0, 1000);
+    g.number("brake_kp_ratio", t.brake_kp, 1, 0, 100);
+    g.number("brake_ki_per_s", t.brake_ki_per_s, 1, 0, 1000);
+    g.number("brake_max_ratio", t.brake_max, 1, 0, 1);
+    g.number("split_slip_difference_pct", t.split_slip_difference, kPctPerUnit, 0, 100);
+  });
+  v.group("esp", [&](V& g) {
+    EspSettings& e = m.esp;
+    g.flag("enabled", e.enabled);
+    g.number("yaw_gain_nms_per_rad", e.yaw_gain_nms_per_rad, 1, 0, 1e6);
+    g.number("beta_gain_nm_per_deg", e.beta_gain_nm_per_rad, 1 / kDegPerRad, 0, 1e5);
+    g.number("yaw_deadband_degps", e.yaw_deadband_radps, kDegPerRad, 0, 90);
+    g.number("yaw_deadband_ratio", e.yaw_deadband_ratio, 1, 0, 2);
+    g.number("beta_limit_deg", e.beta_limit_rad, kDegPerRad, 0, 60);
+    g.number("min_speed_mps", e.min_speed_mps, 1, 0, 50);
+    g.number("min_moment_nm", e.min_moment_nm, 1, 0, 1e4);
+    g.number("max_active_brake_ratio", e.max_active_brake, 1, 0, 1);
+    g.number("brake_rise_per_s", e.brake_rise_per_s, 1, 0.1, 100);
+    g.number("engine_cut_per_knm", e.engine_cut_per_knm, 1, 0, 10);
+    g.flag("understeer_control", e.understeer_control);
+  });
+}
+
+}  // namespace
+
+ModeSettings ModeSettings::withTcsSlipTarget(double slip_target) const {
+  if (!(slip_target >= 0.02 && slip_target <= 0.35))
+    throw std::invalid_argument("TCS slip target must be within [0.02, 0.35]");
+  ModeSettings m = *this;
+  m.tcs.slip_target = slip_target;
+  m.name = name + "-" + std::to_string(static_cast<int>(std::lround(slip_target * 100))) + "pct";
+  return m;
+}
+
+const std::vector<std::string>& builtInModeNames() {
+  static const std::vector<std::string> names = {"normal", "sport",   "race",     "off",
+                                                 "ice",    "snow",    "race-low", "off-low",
+                                                 "abs",    "abs-tcs", "none"};
+  return names;
+}
+
+std::string modeFilePath(const std::string& name) {
+  return std::string(ESPLAB_DATA_DIR) + "/modes/" + name + ".json";
+}
+
+ModeSettings loadModeFile(const std::string& path, const std::string& name) {
+  const esplab::Json root = esplab::parseJsonFile(path);
+  esplab::JsonReader reader(root, path);
+  ModeSettings m;
+  m.name = name;
+  reader.string("description", m.description);
+  reader.choice("surface", m.surface, {"high", "low"});
+  ModeLoader loader(reader);
+  visitFields(m, loader);
+  reader.rejectUnknownKeys();
+  // Cross-field rules: a single key in range can still make an unusable mode.
+  if (m.abs.slip_reapply >= m.abs.slip_release)
+    throw esplab::LoadError(path, "abs.slip_reapply_pct", "must be below abs.slip_release_pct");
+  if (m.estimator.min_mu > m.estimator.nominal_mu)
+    throw esplab::LoadError(path, "estimator.min_mu_ratio",
+                            "must not exceed estimator.nominal_mu_ratio");
+  return m;
+}
+
+ModeSettings loadMode(const std::string& name_or_path) {
+  const std::string& s = name_or_path;
+  const bool is_path = s.size() > 5 && s.compare(s.size() - 5, 5, ".json") == 0;
+  if (!is_path) {
+    if (s.empty() || s.find('/') != std::string::npos)
+      throw esplab::LoadError(s, "", "not a mode name (use a built-in name or a .json path)");
+    return loadModeFile(modeFilePath(s), s);
+  }
+  const size_t slash = s.find_last_of('/');
+  const std::string stem = s.substr(slash == std::string::npos ? 0 : slash + 1);
+  return loadModeFile(s, stem.substr(0, stem.size() - 5));
+}
+
+esplab::Json modeToJson(const ModeSettings& mode) {
+  ModeSettings m = mode;
+  esplab::Json out = esplab::Json::object();
+  out["description"] = m.description;
+  out["surface"] = m.surface;
+  ModeWriter writer(out);
+  visitFields(m, writer);
+  return out;
+}
+
+}  // namespace esp

@@ -1,0 +1,103 @@
+#pragma once
+// ESP modes: every tunable of the estimator, ABS, TCS and ESP, loaded from data/modes/<name>.json
+// (thesis 1.3: Normal/Sport/Race/Off on high mu, Ice/Snow/Race/Off on low mu, plus the ABS-only
+// and ABS+TCS comparison set). Fields are SI inside; the JSON keys carry the unit they are written
+// in (`beta_limit_deg`, `slip_target_pct`), the loader converts. The in-class defaults are the
+// `normal` mode, so `ModeSettings{}` is a sensible controller.
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "common/json_reader.h"
+
+namespace esp {
+
+inline constexpr double kRadPerDeg = std::numbers::pi / 180;
+
+struct EstimatorSettings {
+  double nominal_mu = 1.1;         // friction assumed until the car shows less [-], 0.05..1.5
+  double min_mu = 0.1;             // floor of the friction estimate [-], 0.02..nominal_mu
+  double mu_recovery_per_s = 0.1;  // rise of the estimate back to nominal off the limit [1/s]
+  double mu_tracking_tau_s = 0.1;  // time constant of following |a|/g at the limit [s], > 0
+  double speed_slope_margin_mps2 = 0.02;  // under ABS the speed reference may fall this much
+                                          // faster than the measured deceleration [m/s^2], 0..5
+  double beta_leak_tau_s = 1.0;           // pull of the beta integrator to 0 in linear driving [s]
+};
+
+struct AbsSettings {
+  bool enabled = true;                     // ABS on this mode
+  double slip_release = 0.16;              // braking slip that starts a pressure decrease [-]
+  double slip_reapply = 0.07;              // slip below which pressure is re-applied [-]
+  double wheel_decel_threshold_mps2 = 16;  // rim deceleration that stops the rise [m/s^2]
+  double wheel_accel_threshold_mps2 = 3;   // rim re-acceleration that ends the decrease [m/s^2]
+  // Pressure rates are shares of the last lock-up pressure per second, so a cycle scales with mu.
+  double pressure_drop_per_s = 4;        // decrease phase [1/s]
+  double pressure_fast_rise_per_s = 6;   // increase up to fast_rise_fraction of lock-up [1/s]
+  double pressure_slow_rise_per_s = 3;   // slow re-apply above it [1/s]
+  double fast_rise_fraction = 0.85;      // of the pressure at the last lock-up [-], 0..1
+  double hold_time_s = 0.03;             // hold phase before probing with a slow rise [s]
+  double hydraulic_lag_s = 0.03;         // pressure model: command to wheel pressure lag [s]
+  double min_speed_mps = 1.5;            // below this the wheels may lock (standstill) [m/s]
+  double exit_time_s = 0.3;              // full request without slip this long ends control [s]
+  bool rear_select_low = true;           // rear axle takes the lower of its two pressures
+  bool yaw_moment_buildup_delay = true;  // split mu: limit the high-mu front wheel's rise
+  double yaw_buildup_offset = 0.1;       // its initial margin above the low-mu wheel [-], 0..1
+  double yaw_buildup_rate_per_s = 0.6;   // growth of that margin [1/s]
+};
+
+struct TcsSettings {
+  bool enabled = true;                  // TCS on this mode
+  double slip_target = 0.02;            // driven-wheel slip target [-], 0.02..0.35 (thesis 5-25 %)
+  double min_slip_speed_mps = 0.4;      // spin always allowed (slip is undefined at 0 m/s) [m/s]
+  double engine_kp = 4;                 // torque reduction per unit slip error [-], >= 0
+  double engine_ki_per_s = 25;          // integral torque reduction per unit slip per s [1/s]
+  double brake_kp = 3;                  // single-wheel brake per unit slip error [-]
+  double brake_ki_per_s = 15;           // its integral gain [1/s]
+  double brake_max = 0.3;               // largest TCS brake command [-], 0..1
+  double split_slip_difference = 0.05;  // one rear wheel this much above the other = split mu [-]
+};
+
+struct EspSettings {
+  bool enabled = true;                  // ESP yaw/body-slip control on this mode
+  double yaw_gain_nms_per_rad = 16000;  // k2 in dM = k1 (..) + k2 (psi_nom - psi) [N*m*s/rad]
+  double beta_gain_nm_per_rad = 500 / kRadPerDeg;  // k1 beyond beta_limit [N*m/rad]
+  double yaw_deadband_radps = 2 * kRadPerDeg;      // yaw-rate error tolerated [rad/s], >= 0
+  double yaw_deadband_ratio = 0.1;                 // plus this fraction of |psi_nom| [-], 0..2
+  double beta_limit_rad = 3 * kRadPerDeg;  // body slip tolerated before the beta term acts [rad]
+  double min_speed_mps = 4;                // no ESP braking below [m/s]
+  double min_moment_nm = 100;              // smaller demands are not applied (valve chatter) [N*m]
+  double max_active_brake = 0.8;           // largest ESP brake command on one wheel [-], 0..1
+  double brake_rise_per_s = 8;             // active brake slew rate up [1/s]; down is twice this
+  double engine_cut_per_knm = 0.4;         // engine torque reduction per kN*m of |dM| [1/(kN*m)]
+  bool understeer_control = true;          // also brake the inner rear wheel on understeer
+};
+
+struct ModeSettings {
+  std::string name = "normal";   // mode name (file stem)
+  std::string description;       // one line for `esplab modes`
+  std::string surface = "high";  // "high" or "low": the friction the mode is tuned for
+  double ecu_rate_hz = 200;      // controller logic rate [Hz], 10..1000
+  EstimatorSettings estimator;
+  AbsSettings abs;
+  TcsSettings tcs;
+  EspSettings esp;
+
+  // The compare job runs TCS at several slip targets: a copy with that target, renamed
+  // "<name>-<pct>pct". Throws std::invalid_argument outside [0.02, 0.35].
+  ModeSettings withTcsSlipTarget(double slip_target) const;
+};
+
+// Built-in mode names, in the order `esplab modes` lists them.
+const std::vector<std::string>& builtInModeNames();
+
+// A bare name finds ESPLAB_DATA_DIR/modes/<name>.json; anything ending in .json is a path.
+// Throws esplab::LoadError naming the file, key path and reason.
+ModeSettings loadMode(const std::string& name_or_path);
+ModeSettings loadModeFile(const std::string& path, const std::string& name);
+
+// The mode in its file format (same keys and units): saving it gives a loadable mode file.
+esplab::Json modeToJson(const ModeSettings& mode);
+
+std::string modeFilePath(const std::string& name);
+
+}  // namespace esp

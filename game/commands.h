@@ -1,0 +1,13 @@
+#pragma once
+// Each esplab subcommand registers itself on the CLI11 app. A command's callback returns the
+// process exit code through `exit_code`: 0 success, 1 a failed run, 2 bad input (LoadError).
+#include <CLI/CLI.hpp>
+
+namespace game {
+
+void addCarTestCommand(CLI::App& app, int& exit_code);
+void addBenchCommand(CLI::App& app, int& exit_code);
+void addModesCommand(CLI::App& app, int& exit_code);     // esp modes (game/cmd_modes.cpp)
+void addTracksCommands(CLI::App& app, int& exit_code);   // tracks, track-image (game/cmd_tracks.cpp)
+
+}  // namespace game

@@ -1,0 +1,145 @@
+#include "physics/car_settings.h"
+
+#include <cmath>
+
+#include "common/json_reader.h"
+
+namespace physics {
+
+using esplab::JsonReader;
+
+CarSettings defaultCar() {
+  CarSettings c;
+  c.rear.wheel_radius_m = 0.330;
+  c.rear.wheel_inertia_kgm2 = 1.3;
+  c.rear.spring_rate_npm = 45000;
+  c.rear.damper_bump_nspm = 2200;
+  c.rear.damper_rebound_nspm = 3600;
+  c.rear.anti_roll_rate_npm = 12000;
+  c.rear.max_brake_torque_nm = 1500;
+  c.rear.track_m = 1.534;
+  c.rear.cornering_stiffness_scale = 1.3;
+  return c;
+}
+
+std::string defaultCarPath() { return std::string(ESPLAB_DATA_DIR) + "/cars/porsche_997_carrera_s.json"; }
+
+namespace {
+
+void readAxle(JsonReader r, AxleSettings& a) {
+  r.number("wheel_radius_m", a.wheel_radius_m, 0.15, 0.6);
+  r.number("wheel_inertia_kgm2", a.wheel_inertia_kgm2, 0.1, 10);
+  r.number("spring_rate_npm", a.spring_rate_npm, 1000, 1e6);
+  r.number("damper_bump_nspm", a.damper_bump_nspm, 0, 1e5);
+  r.number("damper_rebound_nspm", a.damper_rebound_nspm, 0, 1e5);
+  r.number("anti_roll_rate_npm", a.anti_roll_rate_npm, 0, 1e6);
+  r.number("static_length_m", a.static_length_m, 0.05, 1.0);
+  r.number("droop_travel_m", a.droop_travel_m, 0.01, 0.5);
+  r.number("bump_travel_m", a.bump_travel_m, 0.01, 0.5);
+  r.number("bump_stop_rate_npm", a.bump_stop_rate_npm, 0, 1e7);
+  r.number("max_brake_torque_nm", a.max_brake_torque_nm, 0, 20000);
+  r.number("track_m", a.track_m, 0.5, 3.0);
+  r.number("cornering_stiffness_scale", a.cornering_stiffness_scale, 0.3, 3.0);
+  if (a.bump_travel_m >= a.static_length_m)
+    r.fail("bump_travel_m", "must be shorter than static_length_m");
+  r.rejectUnknownKeys();
+}
+
+void readTire(JsonReader r, TireSettings& t) {
+  r.number("nominal_load_n", t.nominal_load_n, 500, 20000);
+  r.number("load_sensitivity", t.load_sensitivity, -1, 1);
+  r.number("cx", t.cx, 1.0, 2.0);
+  r.number("ex", t.ex, -10, 1.0);
+  r.number("kx_per_load", t.kx_per_load, 1, 100);
+  r.number("cy", t.cy, 1.0, 2.0);
+  r.number("ey", t.ey, -10, 1.0);
+  r.number("ky_max_per_nominal", t.ky_max_per_nominal, 1, 100);
+  r.number("ky_load_at_peak", t.ky_load_at_peak, 0.1, 10);
+  r.number("relaxation_long_m", t.relaxation_long_m, 0.01, 2);
+  r.number("relaxation_lat_m", t.relaxation_lat_m, 0.01, 3);
+  r.number("rolling_resistance", t.rolling_resistance, 0, 0.1);
+  r.number("low_speed_damping", t.low_speed_damping, 0, 2);
+  r.number("low_speed_mps", t.low_speed_mps, 0.1, 10);
+  r.rejectUnknownKeys();
+}
+
+void readEngine(JsonReader r, EngineSettings& e) {
+  r.numbers("torque_curve_rpm", e.torque_curve_rpm, 0, 20000, 2);
+  r.numbers("torque_curve_nm", e.torque_curve_nm, 0, 5000, 2);
+  if (e.torque_curve_rpm.size() != e.torque_curve_nm.size())
+    r.fail("torque_curve_nm", "must have as many values as torque_curve_rpm");
+  for (size_t i = 1; i < e.torque_curve_rpm.size(); ++i)
+    if (e.torque_curve_rpm[i] <= e.torque_curve_rpm[i - 1])
+      r.fail("torque_curve_rpm", "must be strictly increasing");
+  r.number("idle_rpm", e.idle_rpm, 300, 3000);
+  r.number("rev_limit_rpm", e.rev_limit_rpm, 1000, 20000);
+  r.number("friction_torque_nm", e.friction_torque_nm, 0, 500);
+  r.number("friction_torque_per_rpm", e.friction_torque_per_rpm, 0, 1);
+  r.number("inertia_kgm2", e.inertia_kgm2, 0.01, 5);
+  r.rejectUnknownKeys();
+}
+
+void readDrivetrain(JsonReader r, DrivetrainSettings& d) {
+  r.numbers("gear_ratios", d.gear_ratios, 0.3, 10, 1);
+  if (d.gear_ratios.size() > 8) r.fail("gear_ratios", "at most 8 forward gears");
+  r.number("reverse_ratio", d.reverse_ratio, 0.3, 10);
+  r.number("final_drive", d.final_drive, 1, 10);
+  r.number("efficiency", d.efficiency, 0.5, 1);
+  r.number("clutch_max_torque_nm", d.clutch_max_torque_nm, 50, 5000);
+  r.number("shift_time_s", d.shift_time_s, 0, 2);
+  r.choice("differential", d.differential, {"open", "lsd"});
+  r.number("lsd_preload_nm", d.lsd_preload_nm, 0, 2000);
+  r.number("lsd_lock_ratio", d.lsd_lock_ratio, 0, 1);
+  r.number("upshift_rpm", d.upshift_rpm, 1000, 20000);
+  r.number("downshift_rpm", d.downshift_rpm, 500, 20000);
+  if (d.downshift_rpm >= d.upshift_rpm) r.fail("downshift_rpm", "must be below upshift_rpm");
+  r.rejectUnknownKeys();
+}
+
+void readAero(JsonReader r, AeroSettings& a) {
+  r.number("drag_coefficient", a.drag_coefficient, 0, 2);
+  r.number("frontal_area_m2", a.frontal_area_m2, 0.5, 10);
+  r.number("lift_coefficient_front", a.lift_coefficient_front, -3, 3);
+  r.number("lift_coefficient_rear", a.lift_coefficient_rear, -3, 3);
+  r.number("air_density_kgpm3", a.air_density_kgpm3, 0.5, 2);
+  r.rejectUnknownKeys();
+}
+
+}  // namespace
+
+CarSettings loadCar(const std::string& name_or_path) {
+  std::string path = name_or_path;
+  if (path.size() < 5 || path.substr(path.size() - 5) != ".json")
+    path = std::string(ESPLAB_DATA_DIR) + "/cars/" + name_or_path + ".json";
+  const esplab::Json doc = esplab::parseJsonFile(path);
+  CarSettings c = defaultCar();
+  JsonReader r(doc, path);
+  r.string("name", c.name);
+  r.number("mass_kg", c.mass_kg, 200, 10000);
+  r.number("front_weight_share", c.front_weight_share, 0.2, 0.8);
+  r.number("wheelbase_m", c.wheelbase_m, 1.0, 5.0);
+  r.number("cog_height_m", c.cog_height_m, 0.1, 2.0);
+  r.number("yaw_inertia_kgm2", c.yaw_inertia_kgm2, 50, 50000);
+  r.number("roll_inertia_kgm2", c.roll_inertia_kgm2, 20, 50000);
+  r.number("pitch_inertia_kgm2", c.pitch_inertia_kgm2, 50, 50000);
+  r.number("width_m", c.width_m, 1.0, 3.0);
+  r.number("length_m", c.length_m, 2.0, 8.0);
+  r.number("body_height_m", c.body_height_m, 0.8, 3.0);
+  r.number("brake_front_share", c.brake_front_share, 0, 1);
+  r.number("brake_lag_s", c.brake_lag_s, 0.001, 1);
+  r.choice("tire_model", c.tire_model, {"magic_formula", "bullet_stock"});
+  readAxle(r.object("front"), c.front);
+  readAxle(r.object("rear"), c.rear);
+  readTire(r.object("tire"), c.tire);
+  readEngine(r.object("engine"), c.engine);
+  readDrivetrain(r.object("drivetrain"), c.drivetrain);
+  readAero(r.object("aero"), c.aero);
+  JsonReader st = r.object("steering");
+  st.number("ratio", c.steering.ratio, 5, 40);
+  st.number("max_road_wheel_deg", c.steering.max_road_wheel_deg, 5, 60);
+  st.rejectUnknownKeys();
+  r.rejectUnknownKeys();
+  return c;
+}
+
+}  // namespace physics

@@ -1,0 +1,104 @@
+#include "physics/tire.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace physics {
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+double magic(double b, double c, double d, double e, double x) {
+  const double bx = b * x;
+  return d * std::sin(c * std::atan(bx - e * (bx - std::atan(bx))));
+}
+}  // namespace
+
+// Argument B·x at which C·atan(Bx − E(Bx − atan Bx)) = π/2, i.e. where the curve peaks.
+double TireModel::peakArgument(double c, double e) {
+  const double target = std::tan(kPi / (2 * c));
+  double u = target;
+  for (int i = 0; i < 50; ++i) {
+    const double g = u - e * (u - std::atan(u)) - target;
+    const double dg = 1 - e * (1 - 1 / (1 + u * u));
+    u -= g / dg;
+  }
+  return u;
+}
+
+double TireModel::peakMu(double fz_n, double mu) const {
+  const double dfz = (fz_n - s_.nominal_load_n) / s_.nominal_load_n;
+  return mu * std::max(0.3, 1.0 + s_.load_sensitivity * dfz);
+}
+
+// Slip stiffness falls on low-μ surfaces (snow and ice have their force peak at moderate slip,
+// not at a fraction of a percent as pure λμ scaling would give).
+double TireModel::stiffnessScale(double mu) const { return std::pow(std::clamp(mu, 0.05, 1.0), 0.6); }
+
+double TireModel::longitudinalStiffness(double fz_n, double mu) const {
+  return s_.kx_per_load * fz_n * stiffnessScale(mu);
+}
+
+double TireModel::corneringStiffness(double fz_n, double mu) const {
+  const double fz0 = s_.nominal_load_n;
+  return s_.ky_max_per_nominal * fz0 * std::sin(2 * std::atan(fz_n / (s_.ky_load_at_peak * fz0))) *
+         stiffnessScale(mu) * cornering_scale_;
+}
+
+// Combined slip by the similarity method: the slips are normalised by their pure-slip peaks,
+// the force magnitude along each axis comes from the pure Magic Formula curve at the combined
+// normalised slip ρ, and the direction follows the normalised slip vector near the peak and
+// the real sliding-velocity direction once the patch slides (ρ ≫ 1), so a locked wheel's
+// force points straight against its sliding velocity.
+TireForces TireModel::forces(double kappa, double tan_alpha, double fz_n, double mu) const {
+  TireForces f;
+  if (fz_n <= 0 || mu <= 0) return f;
+  const double d = peakMu(fz_n, mu) * fz_n;
+  const double bx = longitudinalStiffness(fz_n, mu) / (s_.cx * d);
+  const double by = corneringStiffness(fz_n, mu) / (s_.cy * d);
+  const double kappa_peak = peak_arg_x_ / bx, alpha_peak = peak_arg_y_ / by;
+  const double alpha = std::atan(tan_alpha);
+  const double sx = kappa / kappa_peak, sy = alpha / alpha_peak;
+  const double rho = std::hypot(sx, sy);
+  if (rho < 1e-12) return f;
+  double dx = sx / rho, dy = sy / rho;
+  if (rho > 1) {
+    const double w = std::min(1.0, (rho - 1) / 3);
+    const double n = std::hypot(kappa, tan_alpha);
+    dx = (1 - w) * dx + w * kappa / n;
+    dy = (1 - w) * dy + w * tan_alpha / n;
+    const double m = std::hypot(dx, dy);
+    dx /= m;
+    dy /= m;
+  }
+  const double fx_mag = magic(bx, s_.cx, d, s_.ex, rho * kappa_peak);
+  const double fy_mag = magic(by, s_.cy, d, s_.ey, rho * alpha_peak);
+  f.fx_n = dx * fx_mag;
+  f.fy_n = -dy * fy_mag;  // opposes the lateral sliding
+  return f;
+}
+
+double TireModel::slidingMu(double fz_n, double mu) const {
+  return -forces(-1.0, 0.0, fz_n, mu).fx_n / fz_n;
+}
+
+void TireModel::advance(TireSlipState& st, double vx_mps, double wheel_surface_mps,
+                        double slip_long_mps, double slip_lat_mps, double h) const {
+  const double v_long = std::max(std::abs(vx_mps), std::abs(wheel_surface_mps));
+  const double sx = s_.relaxation_long_m, sy = s_.relaxation_lat_m;
+  st.deflection_long_m = (st.deflection_long_m + h * slip_long_mps) / (1 + h * v_long / sx);
+  st.deflection_lat_m = (st.deflection_lat_m + h * slip_lat_mps) / (1 + h * std::abs(vx_mps) / sy);
+  // Bound the deflection. At speed u/σ is the slip itself and may reach full lock; near
+  // standstill u is a real carcass deflection, which cannot grow past the point where the tread
+  // slides (the peak of the force curve). Without this bound a slide at standstill would wind
+  // the carcass up and fling the car back when it stops.
+  const double speed_share = std::min(1.0, std::abs(vx_mps) / s_.low_speed_mps);
+  const double kappa_peak = 0.12, tan_alpha_peak = 0.18;
+  const double max_kappa = kappa_peak + (1.2 - kappa_peak) * speed_share;
+  const double max_tan_alpha = tan_alpha_peak + (std::tan(75 * kPi / 180) - tan_alpha_peak) * speed_share;
+  st.deflection_long_m = std::clamp(st.deflection_long_m, -max_kappa * sx, max_kappa * sx);
+  st.deflection_lat_m = std::clamp(st.deflection_lat_m, -max_tan_alpha * sy, max_tan_alpha * sy);
+  st.kappa = st.deflection_long_m / sx;
+  st.tan_alpha = st.deflection_lat_m / sy;
+}
+
+}  // namespace physics

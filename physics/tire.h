@@ -1,0 +1,59 @@
+#pragma once
+// Tyre forces: a Magic Formula (Pacejka, PAC2002-style) with combined slip (similarity method), load
+// sensitivity and a per-surface friction scale, plus transient slip through relaxation lengths.
+// Signs: kappa > 0 when the wheel turns faster than it rolls (drive); tan_alpha > 0 when the
+// contact patch slides to the wheel's left. The returned fx pushes the car forward, fy to the
+// wheel's left (so fy < 0 for tan_alpha > 0).
+#include "physics/car_settings.h"
+
+namespace physics {
+
+struct TireForces {
+  double fx_n = 0;  // longitudinal force on the car, + forward [N]
+  double fy_n = 0;  // lateral force on the car, + to the wheel's left [N]
+};
+
+// Deflection states of the transient (relaxation-length) slip model.
+struct TireSlipState {
+  double deflection_long_m = 0;  // longitudinal carcass deflection u [m]
+  double deflection_lat_m = 0;   // lateral carcass deflection v [m]
+  double kappa = 0;              // transient slip ratio u / sigma_x [-]
+  double tan_alpha = 0;          // transient tan(slip angle) v / sigma_y [-]
+};
+
+class TireModel {
+ public:
+  explicit TireModel(const TireSettings& s, double cornering_scale = 1.0)
+      : s_(s),
+        cornering_scale_(cornering_scale),
+        peak_arg_x_(peakArgument(s.cx, s.ex)),
+        peak_arg_y_(peakArgument(s.cy, s.ey)) {}
+
+  // Steady-state combined-slip forces for a load fz_n [N] on a surface of peak μ `mu`.
+  TireForces forces(double kappa, double tan_alpha, double fz_n, double mu) const;
+  // Peak friction coefficient at load fz_n (load sensitivity applied) [-].
+  double peakMu(double fz_n, double mu) const;
+  // Cornering stiffness dFy/dα at α = 0 [N/rad] and longitudinal slip stiffness dFx/dκ [N].
+  double corneringStiffness(double fz_n, double mu) const;
+  double longitudinalStiffness(double fz_n, double mu) const;
+  // Force of a locked wheel sliding straight (κ = -1), as a fraction of fz [-].
+  double slidingMu(double fz_n, double mu) const;
+
+  // Advances the deflection states by h [s] (implicit Euler, stable at any speed):
+  //   du/dt = Vsx - (V/σx) u, V = max(|vx|, |ωR|);  dv/dt = Vsy - (|vx|/σy) v.
+  // vx_mps: contact-point speed along the wheel heading; slip_long_mps = ωR - vx;
+  // slip_lat_mps: contact-point lateral velocity.
+  void advance(TireSlipState& st, double vx_mps, double wheel_surface_mps, double slip_long_mps,
+               double slip_lat_mps, double h) const;
+
+  const TireSettings& settings() const { return s_; }
+
+ private:
+  double stiffnessScale(double mu) const;
+  static double peakArgument(double c, double e);
+  TireSettings s_;
+  double cornering_scale_ = 1.0;  // axle-specific cornering stiffness factor [-]
+  double peak_arg_x_ = 1, peak_arg_y_ = 1;
+};
+
+}  // namespace physics

@@ -1,0 +1,149 @@
+#include "physics/world.h"
+
+#include <BulletCollision/CollisionShapes/btHeightfieldTerrainShape.h>
+
+#include <cmath>
+
+namespace physics {
+
+void* TerrainRaycaster::castRay(const btVector3& from, const btVector3& to,
+                                btVehicleRaycasterResult& result) {
+  last_ = TerrainHit{};
+  // Only the tile under the ray start is tested: no broadphase, never the car's own chassis.
+  for (size_t k = 0; k < tiles_.size(); ++k) {
+    const tracks::HeightTile& t = track_.tiles()[k];
+    const double u = (from.x() - t.origin_x_m) / t.spacing_m;
+    const double v = (from.y() - t.origin_y_m) / t.spacing_m;
+    if (u < 0 || v < 0 || u > t.nx - 1 || v > t.ny - 1) continue;
+    btCollisionWorld::ClosestRayResultCallback cb(from, to);
+    btTransform ft, tt;
+    ft.setIdentity();
+    tt.setIdentity();
+    ft.setOrigin(from);
+    tt.setOrigin(to);
+    btCollisionWorld::rayTestSingle(ft, tt, tiles_[k], tiles_[k]->getCollisionShape(),
+                                    tiles_[k]->getWorldTransform(), cb);
+    if (!cb.hasHit()) return nullptr;
+    const btVector3& p = cb.m_hitPointWorld;
+    const auto n = track_.normalAt(p.x(), p.y());
+    result.m_hitPointInWorld = p;
+    result.m_hitNormalInWorld = btVector3(n[0], n[1], n[2]);
+    result.m_distFraction = cb.m_closestHitFraction;
+    last_.hit = true;
+    last_.x_m = p.x();
+    last_.y_m = p.y();
+    last_.z_m = p.z();
+    last_.normal[0] = n[0];
+    last_.normal[1] = n[1];
+    last_.normal[2] = n[2];
+    last_.surface = track_.surfaceAt(p.x(), p.y());
+    last_.mu = track_.surfaceInfo(last_.surface).mu;
+    last_.tile = int(k);
+    last_.cell_i = int(std::floor((p.x() - t.origin_x_m) / t.spacing_m));
+    last_.cell_j = int(std::floor((p.y() - t.origin_y_m) / t.spacing_m));
+    return tiles_[k];
+  }
+  return nullptr;
+}
+
+World::World(const tracks::Track& track, const WorldSettings& settings)
+    : track_(track), settings_(settings) {
+  collision_config_ = std::make_unique<btDefaultCollisionConfiguration>();
+  dispatcher_ = std::make_unique<btCollisionDispatcher>(collision_config_.get());
+  broadphase_ = std::make_unique<btDbvtBroadphase>();
+  solver_ = std::make_unique<btSequentialImpulseConstraintSolver>();
+  dynamics_ = std::make_unique<btDiscreteDynamicsWorld>(dispatcher_.get(), broadphase_.get(),
+                                                        solver_.get(), collision_config_.get());
+  dynamics_->setGravity(btVector3(0, 0, -settings_.gravity_mps2));
+  dynamics_->getSolverInfo().m_numIterations = settings_.solver_iterations;
+  dynamics_->getSolverInfo().m_solverMode &= ~SOLVER_RANDMIZE_ORDER;
+
+  // Terrain: one static object per tile. Bullet centres the shape between its min and max
+  // height and on the grid's middle, and keeps a pointer to the heights (no copy).
+  for (const tracks::HeightTile& t : track.tiles()) {
+    const double lo = t.min_height_m, hi = std::max(t.max_height_m, float(t.min_height_m + 1e-3f));
+    auto shape = std::make_unique<btHeightfieldTerrainShape>(t.nx, t.ny, t.height_m.data(), lo, hi,
+                                                             2, false);
+    shape->setLocalScaling(btVector3(t.spacing_m, t.spacing_m, 1.0));
+    auto obj = std::make_unique<btCollisionObject>();
+    obj->setCollisionShape(shape.get());
+    btTransform tr;
+    tr.setIdentity();
+    tr.setOrigin(btVector3(t.origin_x_m + 0.5 * (t.nx - 1) * t.spacing_m,
+                           t.origin_y_m + 0.5 * (t.ny - 1) * t.spacing_m, 0.5 * (lo + hi)));
+    obj->setWorldTransform(tr);
+    obj->setFriction(1.0);
+    dynamics_->addCollisionObject(obj.get(), kGroupTerrain, kGroupChassis | kGroupCone);
+    terrain_objects_.push_back(obj.get());
+    terrain_shapes_.push_back(std::move(shape));
+    terrain_owned_.push_back(std::move(obj));
+  }
+  raycaster_ = std::make_unique<TerrainRaycaster>(track_, terrain_objects_);
+
+  // Cones: light bodies standing on the ground, asleep until something touches them.
+  for (const tracks::Cone& c : track.cones()) {
+    // The cone shape is centred half-way up; shift it so the body origin is the cone's base.
+    auto cone = std::make_unique<btConeShapeZ>(c.base_radius_m, c.height_m);
+    auto compound = std::make_unique<btCompoundShape>();
+    btTransform local;
+    local.setIdentity();
+    local.setOrigin(btVector3(0, 0, 0.5 * c.height_m));
+    compound->addChildShape(local, cone.get());
+    btVector3 inertia(0, 0, 0);
+    compound->calculateLocalInertia(settings_.cone_mass_kg, inertia);
+    btTransform tr;
+    tr.setIdentity();
+    const btVector3 base(c.x_m, c.y_m, track.heightAt(c.x_m, c.y_m));
+    tr.setOrigin(base);
+    auto ms = std::make_unique<btDefaultMotionState>(tr);
+    btRigidBody::btRigidBodyConstructionInfo ci(settings_.cone_mass_kg, ms.get(), compound.get(),
+                                                inertia);
+    ci.m_friction = 0.8;
+    auto body = std::make_unique<btRigidBody>(ci);
+    body->setActivationState(ISLAND_SLEEPING);
+    dynamics_->addRigidBody(body.get(), kGroupCone, kGroupTerrain | kGroupChassis | kGroupCone);
+    cone_start_.push_back(base);
+    cone_shapes_.push_back(std::move(cone));
+    cone_compounds_.push_back(std::move(compound));
+    cone_motion_.push_back(std::move(ms));
+    cones_.push_back(std::move(body));
+  }
+}
+
+World::~World() {
+  for (auto& c : cones_) dynamics_->removeRigidBody(c.get());
+  for (auto* o : terrain_objects_) dynamics_->removeCollisionObject(o);
+}
+
+void World::step() {
+  dynamics_->stepSimulation(settings_.step_s, 1, settings_.step_s);
+  ++tick_;
+}
+
+std::vector<bool> World::conesHitMask() const {
+  std::vector<bool> hit(cones_.size(), false);
+  for (size_t i = 0; i < cones_.size(); ++i) {
+    const btTransform& tr = cones_[i]->getWorldTransform();
+    const btVector3 d = tr.getOrigin() - cone_start_[i];
+    const double up = tr.getBasis().getColumn(2).z();  // cos of the tilt
+    hit[i] = d.length() > 0.05 || up < std::cos(10 * 3.14159265358979323846 / 180);
+  }
+  return hit;
+}
+
+int World::conesHit() const {
+  int n = 0;
+  for (bool h : conesHitMask()) n += h;
+  return n;
+}
+
+std::vector<std::array<double, 3>> World::conePositions() const {
+  std::vector<std::array<double, 3>> p;
+  for (const auto& c : cones_) {
+    const btVector3& o = c->getWorldTransform().getOrigin();
+    p.push_back({o.x(), o.y(), o.z()});
+  }
+  return p;
+}
+
+}  // namespace physics

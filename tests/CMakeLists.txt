@@ -1,0 +1,18 @@
+include(GoogleTest)
+# One test program per module; sources mirror the module's files (tests/esp/abs_test.cpp for esp/abs.cpp).
+function(esplab_module_tests name lib)
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*_test.cpp)
+  if(srcs)
+    add_executable(${name}_tests ${srcs})
+    target_link_libraries(${name}_tests PRIVATE ${lib} GTest::gtest_main esplab_warnings)
+    target_compile_definitions(${name}_tests PRIVATE ESPLAB_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+      ESPLAB_BINARY_DIR="${CMAKE_BINARY_DIR}")
+    gtest_discover_tests(${name}_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  endif()
+endfunction()
+esplab_module_tests(common esplab_common)
+esplab_module_tests(input esplab_input)
+esplab_module_tests(esp esplab_esp)
+esplab_module_tests(tracks esplab_tracks)
+esplab_module_tests(physics esplab_physics)
+esplab_module_tests(game esplab_game)

@@ -1,0 +1,161 @@
+#include "esp/mode.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <string>
+
+#include "common/load_error.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using esp::ModeSettings;
+
+class ModeFileTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("esplab_mode_test_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string write(const std::string& name, const std::string& text) {
+    const fs::path path = dir_ / name;
+    std::ofstream(path) << text;
+    return path.string();
+  }
+  // Asserts loading `text` fails with the file and `key` in the error and `reason` in it.
+  void expectError(const std::string& text, const std::string& key, const std::string& reason) {
+    const std::string path = write("bad.json", text);
+    try {
+      esp::loadMode(path);
+      FAIL() << "no error for " << text;
+    } catch (const esplab::LoadError& e) {
+      EXPECT_EQ(e.file(), path);
+      EXPECT_EQ(e.where(), key) << e.what();
+      EXPECT_NE(std::string(e.what()).find(reason), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    }
+  }
+  fs::path dir_;
+};
+
+TEST(Mode, EveryBuiltInLoadsWithTheFunctionsItPromises) {
+  struct Expect {
+    const char* name;
+    bool abs, tcs, esp;
+  };
+  // Issue 4: Off keeps ABS (PSM off), abs = ABS only, abs-tcs = no ESP, none = bare car.
+  const Expect expected[] = {
+      {"normal", true, true, true},   {"sport", true, true, true},     {"race", true, true, true},
+      {"off", true, false, false},    {"ice", true, true, true},       {"snow", true, true, true},
+      {"race-low", true, true, true}, {"off-low", true, false, false}, {"abs", true, false, false},
+      {"abs-tcs", true, true, false}, {"none", false, false, false}};
+  ASSERT_EQ(esp::builtInModeNames().size(), std::size(expected));
+  for (const Expect& x : expected) {
+    const ModeSettings m = esp::loadMode(x.name);
+    EXPECT_EQ(m.name, x.name);
+    EXPECT_EQ(m.abs.enabled, x.abs) << x.name;
+    EXPECT_EQ(m.tcs.enabled, x.tcs) << x.name;
+    EXPECT_EQ(m.esp.enabled, x.esp) << x.name;
+    EXPECT_FALSE(m.description.empty()) << x.name;
+    EXPECT_DOUBLE_EQ(m.ecu_rate_hz, 200);
+  }
+  EXPECT_EQ(esp::loadMode("ice").surface, "low");
+  EXPECT_EQ(esp::loadMode("sport").surface, "high");
+}
+
+// Thesis 1.3: Normal zero slip / early, Sport a little, Race moderate slip and ~25 deg beta.
+TEST(Mode, HighMuModesGetMorePermissiveFromNormalToRace) {
+  const ModeSettings n = esp::loadMode("normal"), s = esp::loadMode("sport"),
+                     r = esp::loadMode("race");
+  EXPECT_DOUBLE_EQ(n.tcs.slip_target, 0.02);  // the smallest target the issue allows
+  EXPECT_LT(n.tcs.slip_target, s.tcs.slip_target);
+  EXPECT_LT(s.tcs.slip_target, r.tcs.slip_target);
+  EXPECT_LT(n.esp.yaw_deadband_radps, s.esp.yaw_deadband_radps);
+  EXPECT_LT(s.esp.yaw_deadband_radps, r.esp.yaw_deadband_radps);
+  EXPECT_LT(n.esp.beta_limit_rad, s.esp.beta_limit_rad);
+  EXPECT_NEAR(r.esp.beta_limit_rad * 180 / 3.14159265358979, 25, 1e-9);
+  EXPECT_LT(r.esp.yaw_gain_nms_per_rad, n.esp.yaw_gain_nms_per_rad);  // softer
+  EXPECT_LT(r.esp.brake_rise_per_s, n.esp.brake_rise_per_s);          // more progressive
+  EXPECT_DOUBLE_EQ(esp::loadMode("abs-tcs").tcs.slip_target, 0.10);   // thesis optimum
+}
+
+TEST(Mode, DataDirectoryHoldsExactlyTheBuiltInModes) {
+  std::set<std::string> files;
+  for (const auto& entry : fs::directory_iterator(std::string(ESPLAB_DATA_DIR) + "/modes"))
+    if (entry.path().extension() == ".json") files.insert(entry.path().stem().string());
+  const std::set<std::string> names(esp::builtInModeNames().begin(), esp::builtInModeNames().end());
+  EXPECT_EQ(files, names);
+}
+
+TEST(Mode, DefaultStructIsTheNormalMode) {
+  const esplab::Json from_file = esp::modeToJson(esp::loadMode("normal"));
+  ModeSettings defaults;
+  defaults.description = esp::loadMode("normal").description;
+  EXPECT_EQ(esp::modeToJson(defaults), from_file);
+}
+
+TEST_F(ModeFileTest, SavedModeLoadsBackIdentically) {
+  for (const std::string& name : esp::builtInModeNames()) {
+    const ModeSettings m = esp::loadMode(name);
+    const std::string path = write(name + ".json", esp::modeToJson(m).dump(2));
+    const ModeSettings back = esp::loadMode(path);
+    EXPECT_EQ(back.name, name);
+    EXPECT_EQ(esp::modeToJson(back), esp::modeToJson(m)) << name;
+    EXPECT_NEAR(back.esp.beta_limit_rad, m.esp.beta_limit_rad, 1e-12);
+  }
+}
+
+TEST_F(ModeFileTest, UserFileKeepsDefaultsForAbsentKeys) {
+  const ModeSettings m = esp::loadMode(write("mine.json", R"({"tcs": {"slip_target_pct": 7}})"));
+  EXPECT_EQ(m.name, "mine");
+  EXPECT_NEAR(m.tcs.slip_target, 0.07, 1e-12);
+  EXPECT_EQ(m.esp.yaw_gain_nms_per_rad, ModeSettings{}.esp.yaw_gain_nms_per_rad);
+}
+
+TEST_F(ModeFileTest, MalformedFilesNameTheFileKeyAndReason) {
+  expectError(R"({"abs": {"enabled": true,)", "", "invalid JSON");
+  expectError(R"({"abs": {"enabled": "yes"}})", "abs.enabled", "expected true or false");
+  expectError(R"({"tcs": {"slip_target_pct": "10"}})", "tcs.slip_target_pct", "expected a number");
+  expectError(R"({"tcs": {"slip_target_pct": 50}})", "tcs.slip_target_pct", "out of range");
+  expectError(R"({"esp": {"yaw_gain": 10}})", "esp.yaw_gain", "unknown key");
+  expectError(R"({"espp": {}})", "espp", "unknown key");
+  expectError(R"({"esp": 3})", "esp", "expected an object");
+  expectError(R"({"surface": "wet"})", "surface", "not one of");
+  expectError(R"({"ecu_rate_hz": 5})", "ecu_rate_hz", "out of range");
+  expectError(R"({"abs": {"slip_release_pct": 10, "slip_reapply_pct": 12}})",
+              "abs.slip_reapply_pct", "must be below");
+  expectError(R"([1, 2])", "", "expected an object");
+}
+
+TEST_F(ModeFileTest, MissingFilesAndUnknownNamesAreLoadErrors) {
+  const std::string missing = (dir_ / "nope.json").string();
+  try {
+    esp::loadMode(missing);
+    FAIL();
+  } catch (const esplab::LoadError& e) {
+    EXPECT_EQ(e.file(), missing);
+    EXPECT_NE(e.reason().find("cannot open"), std::string::npos);
+  }
+  EXPECT_THROW(esp::loadMode("no-such-mode"), esplab::LoadError);
+  EXPECT_THROW(esp::loadMode("../etc/passwd"), esplab::LoadError);
+}
+
+TEST(Mode, TcsSlipTargetCanBeOverriddenForTheCompareJob) {
+  const ModeSettings base = esp::loadMode("abs-tcs");
+  for (double target : {0.05, 0.10, 0.15}) {
+    const ModeSettings m = base.withTcsSlipTarget(target);
+    EXPECT_DOUBLE_EQ(m.tcs.slip_target, target);
+    EXPECT_EQ(m.esp.enabled, base.esp.enabled);
+  }
+  EXPECT_EQ(base.withTcsSlipTarget(0.05).name, "abs-tcs-5pct");
+  EXPECT_THROW(base.withTcsSlipTarget(0.5), std::invalid_argument);
+  EXPECT_THROW(base.withTcsSlipTarget(0.01), std::invalid_argument);
+}
+
+}  // namespace

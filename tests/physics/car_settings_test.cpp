@@ -1,0 +1,53 @@
+#include "physics/car_settings.h"
+
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "common/load_error.h"
+
+namespace {
+std::string writeTemp(const std::string& name, const std::string& text) {
+  const auto dir = std::filesystem::temp_directory_path() / "esplab_car_test";
+  std::filesystem::create_directories(dir);
+  const auto p = dir / name;
+  std::ofstream(p) << text;
+  return p.string();
+}
+
+void expectError(const std::string& text, const std::string& key_part) {
+  const std::string path = writeTemp("bad.json", text);
+  try {
+    physics::loadCar(path);
+    FAIL() << "expected a LoadError for " << text;
+  } catch (const esplab::LoadError& e) {
+    EXPECT_EQ(e.file(), path);
+    EXPECT_NE(e.where().find(key_part), std::string::npos) << e.what();
+  }
+}
+}  // namespace
+
+TEST(CarSettings, BuiltInCarLoadsWithPublishedDimensions) {
+  const physics::CarSettings c = physics::loadCar(physics::defaultCarPath());
+  EXPECT_DOUBLE_EQ(c.width_m, 1.808);
+  EXPECT_DOUBLE_EQ(c.steering.max_road_wheel_deg, 29);
+  EXPECT_EQ(c.drivetrain.gear_ratios.size(), 6u);
+  EXPECT_EQ(physics::loadCar("porsche_997_carrera_s").mass_kg, c.mass_kg);
+}
+
+TEST(CarSettings, BadFilesNameTheKey) {
+  expectError(R"({"mass_kg": "heavy"})", "mass_kg");
+  expectError(R"({"mass_kg": -5})", "mass_kg");
+  expectError(R"({"front": {"spring_rate_npm": 1e9}})", "front.spring_rate_npm");
+  expectError(R"({"front": {"sprng_rate_npm": 30000}})", "front.sprng_rate_npm");
+  expectError(R"({"engine": {"torque_curve_rpm": [1000, 900], "torque_curve_nm": [300, 300]}})",
+              "engine.torque_curve_rpm");
+  expectError(R"({"drivetrain": {"differential": "spool"}})", "drivetrain.differential");
+}
+
+TEST(CarSettings, SyntaxErrorAndMissingFile) {
+  const std::string path = writeTemp("syntax.json", "{ \"mass_kg\": 1420, ");
+  EXPECT_THROW(physics::loadCar(path), esplab::LoadError);
+  EXPECT_THROW(physics::loadCar("/nonexistent/car.json"), esplab::LoadError);
+}

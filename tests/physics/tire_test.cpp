@@ -1,0 +1,91 @@
+#include "physics/tire.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+namespace {
+const physics::TireSettings kTire{};
+}
+
+// By construction the surface's μ is the tyre's peak coefficient at nominal load
+// (reference.md: "a surface's μ is the tyre's peak friction coefficient on it at nominal load").
+TEST(Tire, PeakLongitudinalForceAtNominalLoadIsSurfaceMu) {
+  physics::TireModel tire(kTire);
+  for (double mu : {1.0, 0.4, 0.1}) {
+    double peak = 0;
+    for (double k = 0; k <= 1.0; k += 0.0005)
+      peak = std::max(peak, tire.forces(k, 0, kTire.nominal_load_n, mu).fx_n);
+    EXPECT_NEAR(peak / kTire.nominal_load_n, mu, 0.01 * mu) << "mu " << mu;
+  }
+}
+
+// Pure slip peaks: κ near 0.1-0.15 on dry (reference.md, PAC2002 sedan tyre κ ≈ 0.15),
+// α near 10° lateral.
+TEST(Tire, PureSlipPeaksWhereTheReferenceTyreDoes) {
+  physics::TireModel tire(kTire);
+  double best_k = 0, best_fx = 0, best_a = 0, best_fy = 0;
+  for (double k = 0; k <= 0.5; k += 0.001) {
+    const double fx = tire.forces(k, 0, kTire.nominal_load_n, 1.0).fx_n;
+    if (fx > best_fx) best_fx = fx, best_k = k;
+  }
+  for (double a = 0; a <= 0.5; a += 0.001) {
+    const double fy = -tire.forces(0, std::tan(a), kTire.nominal_load_n, 1.0).fy_n;
+    if (fy > best_fy) best_fy = fy, best_a = a;
+  }
+  EXPECT_GT(best_k, 0.06);
+  EXPECT_LT(best_k, 0.20);
+  EXPECT_GT(best_a * 180 / M_PI, 6.0);
+  EXPECT_LT(best_a * 180 / M_PI, 14.0);
+}
+
+// Sliding (locked) friction lies below the peak, within the dry-asphalt range of
+// reference.md (sliding 0.75-0.9 for peak 1.0-1.2, i.e. 65-90 % of peak).
+TEST(Tire, LockedWheelSlidesBelowPeak) {
+  physics::TireModel tire(kTire);
+  const double slide = tire.slidingMu(kTire.nominal_load_n, 1.0);
+  EXPECT_GT(slide, 0.65);
+  EXPECT_LT(slide, 0.90);
+}
+
+// Forces oppose the slip; combined slip never exceeds the friction circle; a locked wheel
+// has almost no lateral grip left (why ABS keeps a car steerable).
+TEST(Tire, ForcesOpposeSlipAndStayInsideFrictionCircle) {
+  physics::TireModel tire(kTire);
+  const double fz = 4000;
+  for (double k = -1; k <= 1; k += 0.05)
+    for (double a = -0.6; a <= 0.6; a += 0.05) {
+      const auto f = tire.forces(k, std::tan(a), fz, 1.0);
+      EXPECT_LE(std::hypot(f.fx_n, f.fy_n), tire.peakMu(fz, 1.0) * fz * (1 + 1e-9));
+      if (k > 0.01) {
+        EXPECT_GT(f.fx_n, 0);
+      }
+      if (k < -0.01) {
+        EXPECT_LT(f.fx_n, 0);
+      }
+      if (a > 0.01) {
+        EXPECT_LT(f.fy_n, 0);
+      }
+    }
+  const double free_rolling = -tire.forces(0, std::tan(0.08), fz, 1.0).fy_n;
+  const double locked = -tire.forces(-1, std::tan(0.08), fz, 1.0).fy_n;
+  EXPECT_LT(locked, 0.25 * free_rolling);
+}
+
+// Load sensitivity: peak μ falls as the load rises (PDY2/PDX2 < 0 in the reference tyres).
+TEST(Tire, PeakMuFallsWithLoad) {
+  physics::TireModel tire(kTire);
+  EXPECT_GT(tire.peakMu(2000, 1.0), tire.peakMu(4850, 1.0));
+  EXPECT_GT(tire.peakMu(4850, 1.0), tire.peakMu(8000, 1.0));
+}
+
+// Transient slip converges to the steady slip κ = Vsx / V after a few relaxation lengths.
+TEST(Tire, TransientSlipConvergesToSteadySlip) {
+  physics::TireModel tire(kTire);
+  physics::TireSlipState st;
+  const double vx = 20, kappa = 0.08;
+  for (int n = 0; n < 200; ++n)  // 0.2 s = 26 relaxation lengths at 20 m/s
+    tire.advance(st, vx, vx * (1 + kappa), vx * kappa, 0.6, 1e-3);
+  EXPECT_NEAR(st.kappa, kappa / (1 + kappa), 1e-3);  // V = max(|vx|, |ωR|)
+  EXPECT_NEAR(st.tan_alpha, 0.6 / vx, 1e-3);
+}

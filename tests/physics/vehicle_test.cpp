@@ -1,0 +1,181 @@
+#include "physics/vehicle.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "test_rigs.h"
+
+using physics_test::Rig;
+
+namespace {
+constexpr double kG = 9.81;
+constexpr double kPi = 3.14159265358979323846;
+physics::VehicleControls fullBrake() {
+  physics::VehicleControls c;
+  c.brake = {1, 1, 1, 1};
+  return c;
+}
+}  // namespace
+
+// design issue: "At rest on flat ground for 10 s: drift under 1 mm".
+TEST(Vehicle, RestsOnFlatGroundWithoutDrift) {
+  Rig rig(tracks::Track::flat(200, 1.0), tracks::StartPose{0, 0, 0, 0.3}, 0, 0);
+  rig.run(1.0, {});  // settle on the springs
+  const double x0 = rig.vehicle.state().x_m, y0 = rig.vehicle.state().y_m;
+  rig.run(10.0, {});
+  const double drift = std::hypot(rig.vehicle.state().x_m - x0, rig.vehicle.state().y_m - y0);
+  EXPECT_LT(drift, 1e-3);
+  EXPECT_TRUE(rig.vehicle.health().empty());
+}
+
+// "With the brakes on a 10° slope: under 5 cm in 10 s" (static friction through the tyre
+// deflection spring and the Coulomb brake that holds the wheels).
+TEST(Vehicle, BrakedCarHoldsOnTenDegreeSlope) {
+  for (double heading : {0.0, kPi}) {  // facing uphill and downhill
+    Rig rig(physics_test::slopedGround(200, 10, 1.0), tracks::StartPose{0, 0, 0, heading}, 0, 0);
+    rig.run(1.0, fullBrake());
+    const double x0 = rig.vehicle.state().x_m, y0 = rig.vehicle.state().y_m;
+    rig.run(10.0, fullBrake());
+    const double moved = std::hypot(rig.vehicle.state().x_m - x0, rig.vehicle.state().y_m - y0);
+    EXPECT_LT(moved, 0.05) << "heading " << heading;
+  }
+}
+
+// Locked wheels slide at the tyre's sliding friction: mean deceleration within 10 % of
+// μ_slide g (the tyre model's own κ = -1 force), on dry and on packed snow.
+TEST(Vehicle, LockedWheelsDecelerateAtSlidingFriction) {
+  for (double mu : {1.0, 0.4}) {
+    Rig rig(tracks::Track::flat(400, mu, 2.0), tracks::StartPose{-150, 0, 0, 0}, 100 / 3.6, 0);
+    const physics::TireModel& tire = rig.vehicle.tire(0);
+    const double mu_slide = tire.slidingMu(rig.vehicle.car().mass_kg * kG / 4, mu);
+    double t_a = -1, v_a = 0, t_b = -1, v_b = 0;
+    bool locked = false;
+    for (int n = 0; n < 20000; ++n) {
+      rig.vehicle.setControls(fullBrake());
+      rig.world.step();
+      const auto& s = rig.vehicle.state();
+      const bool all = s.wheels[0].locked && s.wheels[1].locked && s.wheels[2].locked && s.wheels[3].locked;
+      locked = locked || all;
+      if (all && t_a < 0 && s.vx_mps < 25) {
+        t_a = rig.world.time_s();
+        v_a = s.vx_mps;
+      }
+      if (t_a > 0 && t_b < 0 && s.vx_mps < 5) {
+        t_b = rig.world.time_s();
+        v_b = s.vx_mps;
+      }
+    }
+    ASSERT_TRUE(locked) << "full pedal must lock all four wheels on mu " << mu;
+    ASSERT_GT(t_b, t_a);
+    const double decel = (v_a - v_b) / (t_b - t_a);
+    EXPECT_NEAR(decel, mu_slide * kG, 0.10 * mu_slide * kG) << "mu " << mu;
+  }
+}
+
+// No constant pedal stops shorter than the physical limit v^2 / (2 μ_peak g).
+TEST(Vehicle, NoBrakingBeatsThePhysicalLimit) {
+  const double mu = 1.0, v0 = 100 / 3.6;
+  const double limit = v0 * v0 / (2 * mu * kG);
+  for (double pedal : {0.35, 0.45, 0.55, 0.7, 1.0}) {
+    Rig rig(tracks::Track::flat(400, mu, 2.0), tracks::StartPose{-150, 0, 0, 0}, v0, 0);
+    physics::VehicleControls c;
+    c.brake = {pedal, pedal, pedal, pedal};
+    const double x0 = rig.vehicle.state().x_m;
+    for (int n = 0; n < 20000 && rig.vehicle.state().speed_mps > 0.05; ++n) {
+      rig.vehicle.setControls(c);
+      rig.world.step();
+    }
+    EXPECT_GE(rig.vehicle.state().x_m - x0, limit) << "pedal " << pedal;
+  }
+}
+
+// The reason this vehicle exists: wheels lock (ω = 0 while the car moves) and spin up.
+TEST(Vehicle, WheelsLockUnderFullBrake) {
+  Rig rig(tracks::Track::flat(400, 0.4, 2.0), tracks::StartPose{-150, 0, 0, 0}, 100 / 3.6, 0);
+  rig.run(0.5, fullBrake());
+  const auto& s = rig.vehicle.state();
+  EXPECT_GT(s.vx_mps, 20);
+  for (int i = 0; i < 4; ++i) EXPECT_EQ(s.wheels[size_t(i)].omega_radps, 0.0) << "wheel " << i;
+}
+
+TEST(Vehicle, DrivenWheelsSpinUpAtFullThrottleOnSnow) {
+  Rig rig(tracks::Track::flat(400, 0.4, 2.0), tracks::StartPose{-150, 0, 0, 0}, 0, 1);
+  rig.vehicle.drivetrain().setAutoShift(false);
+  physics::VehicleControls c;
+  c.throttle = 1.0;
+  double max_slip = 0;
+  for (int n = 0; n < 3000; ++n) {
+    rig.vehicle.setControls(c);
+    rig.world.step();
+    const auto& s = rig.vehicle.state();
+    const double ground = std::max(s.vx_mps, 1.0);
+    const double rear = 0.5 * (s.wheels[2].omega_radps + s.wheels[3].omega_radps) * 0.330;
+    max_slip = std::max(max_slip, (rear - ground) / ground);
+  }
+  EXPECT_GT(max_slip, 0.20);
+}
+
+// Determinism: the same 20 s input sequence twice gives a bit-identical state.
+TEST(Vehicle, SameInputsGiveBitIdenticalState) {
+  auto run = []() {
+    Rig rig(tracks::Track::flat(1000, 1.0, 2.0), tracks::StartPose{-300, 0, 0, 0}, 10, 2);
+    for (int n = 0; n < 20000; ++n) {
+      physics::VehicleControls c;
+      const double t = n * 1e-3;
+      c.steer_wheel_rad = 1.2 * std::sin(0.7 * t);
+      c.throttle = t < 12 ? 0.6 : 0.0;
+      const double b = t > 14 ? 0.8 : 0.0;
+      c.brake = {b, b, b * 0.6, b * 0.6};
+      rig.vehicle.setControls(c);
+      rig.world.step();
+    }
+    return rig.vehicle.stateHash();
+  };
+  const uint64_t a = run(), b = run();
+  EXPECT_EQ(a, b);
+}
+
+// Linear range (a_y < 3 m/s^2): steady yaw rate matches the bicycle model
+// ψ̇ = v δ / (L + K_us v^2 / g), thesis eq. 2.10-2.17, with K_us = W_f/C_f - W_r/C_r built
+// from this model's own axle loads and cornering stiffness. Tolerance 10 % (the issue's).
+TEST(Vehicle, SteadyYawRateMatchesBicycleModel) {
+  const physics::CarSettings car = physics::loadCar(physics::defaultCarPath());
+  const double v = 20.0, delta = 0.01;  // 0.57° road-wheel angle → a_y ≈ 2.5 m/s^2
+  Rig rig(tracks::Track::flat(1000, 1.0, 2.0), tracks::StartPose{0, -200, 0, 0}, v, 3, car);
+  rig.vehicle.drivetrain().setAutoShift(false);
+  double throttle = 0.1, yaw_sum = 0, ay_sum = 0;
+  int samples = 0;
+  for (int n = 0; n < 15000; ++n) {
+    physics::VehicleControls c;
+    c.steer_wheel_rad = delta * car.steering.ratio;
+    throttle = std::clamp(throttle + 1e-3 * 2.0 * (v - rig.vehicle.state().vx_mps), 0.0, 1.0);
+    c.throttle = throttle;
+    rig.vehicle.setControls(c);
+    rig.world.step();
+    if (n >= 10000) {
+      yaw_sum += rig.vehicle.state().yaw_rate_radps;
+      ay_sum += rig.vehicle.state().speed_mps * rig.vehicle.state().yaw_rate_radps;
+      ++samples;
+    }
+  }
+  const double yaw = yaw_sum / samples, ay = ay_sum / samples;
+  ASSERT_LT(ay, 3.0);
+  const double wf = car.mass_kg * kG * car.front_weight_share;
+  const double wr = car.mass_kg * kG - wf;
+  const double cf = 2 * rig.vehicle.tire(0).corneringStiffness(wf / 2, 1.0);
+  const double cr = 2 * rig.vehicle.tire(2).corneringStiffness(wr / 2, 1.0);
+  const double kus = wf / cf - wr / cr;  // [rad] per g
+  const double vx = rig.vehicle.state().vx_mps;
+  const double expected = vx * delta / (car.wheelbase_m + kus * vx * vx / kG);
+  EXPECT_NEAR(yaw, expected, 0.10 * expected) << "K_us " << kus << " rad, a_y " << ay;
+}
+
+TEST(Vehicle, HealthReportsFallingThroughTheGround) {
+  Rig rig(tracks::Track::flat(200, 1.0), tracks::StartPose{0, 0, 0, 0}, 0, 0);
+  EXPECT_TRUE(rig.vehicle.health().empty());
+  btTransform tr = rig.vehicle.getRigidBody()->getWorldTransform();
+  tr.setOrigin(tr.getOrigin() - btVector3(0, 0, 3));
+  rig.vehicle.getRigidBody()->setWorldTransform(tr);
+  EXPECT_NE(rig.vehicle.health().find("ground"), std::string::npos);
+}

@@ -1,0 +1,50 @@
+#include "tracks/track_loader.h"
+
+#include <algorithm>
+#include <filesystem>
+
+#include "common/load_error.h"
+#include "tracks/csv_import.h"
+#include "tracks/track_builder.h"
+#include "tracks/track_spec.h"
+
+namespace tracks {
+
+namespace {
+bool endsWith(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() &&
+         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+}  // namespace
+
+std::string builtInTrackDir() { return std::string(ESPLAB_DATA_DIR) + "/tracks"; }
+
+std::vector<std::string> builtInTrackNames() {
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(builtInTrackDir(), ec))
+    if (entry.path().extension() == ".json") names.push_back(entry.path().stem().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+Track loadTrack(const std::string& name_or_path) {
+  if (endsWith(name_or_path, ".csv")) return buildTrack(importCircuitCsv(name_or_path));
+  if (endsWith(name_or_path, ".json")) {
+    TrackSpec spec = readTrackFile(name_or_path);
+    if (spec.name.empty()) spec.name = std::filesystem::path(name_or_path).stem().string();
+    return buildTrack(spec);
+  }
+  const std::string path = builtInTrackDir() + "/" + name_or_path + ".json";
+  if (name_or_path.find('/') != std::string::npos || !std::filesystem::exists(path)) {
+    std::string known;
+    for (const std::string& n : builtInTrackNames()) known += (known.empty() ? "" : ", ") + n;
+    throw esplab::LoadError(name_or_path, "",
+                            "not a built-in track (" + known + ") nor a .json or .csv file");
+  }
+  TrackSpec spec = readTrackFile(path);
+  if (spec.name.empty()) spec.name = name_or_path;
+  return buildTrack(spec);
+}
+
+}  // namespace tracks
