@@ -23,7 +23,9 @@ find_package(GTest REQUIRED)
 # Warnings as errors for the project's own code only (third-party headers are SYSTEM).
 add_library(esplab_warnings INTERFACE)
 target_compile_options(esplab_warnings INTERFACE -Wall -Wextra -Wpedantic -Werror
-  -Wno-error=deprecated-declarations)
+  -Wno-error=deprecated-declarations
+  # GCC 12 reports a false -Wrestrict inside libstdc++ string concatenation (GCC PR 105329).
+  -Wno-restrict)
 if(ESPLAB_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)

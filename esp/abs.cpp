@@ -16,8 +16,14 @@ void Abs::reset() {
   buildup_margin_ = {};
 }
 
-void Abs::stepWheel(WheelState& w, double request, double slip, double rim_accel, double dt) const {
-  const AbsSettings& s = settings_;
+void Abs::stepWheel(WheelState& w, double request, double slip, double rim_accel, double mu,
+                    double dt) const {
+  // The slip at a tyre's force peak falls with the friction (snow and ice peak at a few per
+  // cent): the slip thresholds shrink with the friction estimate, to 60 % of their dry value.
+  AbsSettings s = settings_;
+  const double scale = std::clamp(0.6 + 0.4 * (mu - 0.3) / 0.3, 0.6, 1.0);
+  s.slip_release *= scale;
+  s.slip_reapply *= scale;
   const double decel = -rim_accel;
   auto enter = [&](AbsPhase p) {
     w.phase = p;
@@ -59,7 +65,12 @@ void Abs::stepWheel(WheelState& w, double request, double slip, double rim_accel
       // command must not run ahead of the lagging wheel pressure into an empty brake.
       w.command = std::max(
           0.0, std::min(w.command, w.modelled) - s.pressure_drop_per_s * w.lock_pressure * dt);
-      if (rim_accel > s.wheel_accel_threshold_mps2 || slip < s.slip_reapply) enter(AbsPhase::kHold);
+      // A wheel that has stopped diving (rim no longer decelerating) after a full decrease
+      // burst is rolling again even if the slip estimate still says otherwise (a speed
+      // reference a little high): hold and re-apply rather than leave the brake empty.
+      if (rim_accel > s.wheel_accel_threshold_mps2 || slip < s.slip_reapply ||
+          (w.phase_time_s > s.max_decrease_time_s && rim_accel > -1.0))
+        enter(AbsPhase::kHold);
       break;
     case AbsPhase::kIncrease:
     case AbsPhase::kSlowReapply: {
@@ -93,7 +104,7 @@ void Abs::update(const std::array<double, 4>& request, const VehicleEstimate& es
       w.command = req;
       w.satisfied_s = 0;
     } else {
-      stepWheel(w, req, -est.wheel_slip[i], est.wheel_accel_mps2[i], dt);
+      stepWheel(w, req, -est.wheel_slip[i], est.wheel_accel_mps2[i], est.mu, dt);
     }
     output_[i] = w.command;
     active_[i] = w.phase != AbsPhase::kInactive;

@@ -49,7 +49,7 @@ class Abs {
     double phase_time_s = 0;   // time in the current phase [s]
     double satisfied_s = 0;    // time at full request without slip [s]
   };
-  void stepWheel(WheelState& w, double request, double braking_slip, double rim_accel,
+  void stepWheel(WheelState& w, double request, double braking_slip, double rim_accel, double mu,
                  double dt) const;
 
   AbsSettings settings_;

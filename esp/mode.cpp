@@ -81,6 +81,7 @@ void visitFields(ModeSettings& m, V& v) {
     g.number("hydraulic_lag_s", a.hydraulic_lag_s, 1, 0, 0.5);
     g.number("min_speed_mps", a.min_speed_mps, 1, 0, 20);
     g.number("exit_time_s", a.exit_time_s, 1, 0, 5);
+    g.number("max_decrease_time_s", a.max_decrease_time_s, 1, 0.01, 2);
     g.flag("rear_select_low", a.rear_select_low);
     g.flag("yaw_moment_buildup_delay", a.yaw_moment_buildup_delay);
     g.number("yaw_buildup_offset_ratio", a.yaw_buildup_offset, 1, 0, 1);

@@ -39,6 +39,7 @@ struct AbsSettings {
   double hydraulic_lag_s = 0.03;         // pressure model: command to wheel pressure lag [s]
   double min_speed_mps = 1.5;            // below this the wheels may lock (standstill) [m/s]
   double exit_time_s = 0.3;              // full request without slip this long ends control [s]
+  double max_decrease_time_s = 0.15;     // after this a wheel that no longer dives is re-applied [s]
   bool rear_select_low = true;           // rear axle takes the lower of its two pressures
   bool yaw_moment_buildup_delay = true;  // split mu: limit the high-mu front wheel's rise
   double yaw_buildup_offset = 0.1;       // its initial margin above the low-mu wheel [-], 0..1

@@ -6,8 +6,11 @@
 namespace game {
 
 void addCarTestCommand(CLI::App& app, int& exit_code);
+void addRunCommand(CLI::App& app, int& exit_code);        // game/cmd_run.cpp
 void addBenchCommand(CLI::App& app, int& exit_code);
 void addModesCommand(CLI::App& app, int& exit_code);     // esp modes (game/cmd_modes.cpp)
 void addTracksCommands(CLI::App& app, int& exit_code);   // tracks, track-image (game/cmd_tracks.cpp)
+void addCompareCommand(CLI::App& app, int& exit_code);   // compare (game/cmd_compare.cpp)
+void addLapsCommand(CLI::App& app, int& exit_code);      // laps: the lap book (game/cmd_laps.cpp)
 
 }  // namespace game

@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("esplab ") + ESPLAB_VERSION);
   int exit_code = 0;
   game::addCarTestCommand(app, exit_code);
+  game::addRunCommand(app, exit_code);
   game::addBenchCommand(app, exit_code);
   game::addTracksCommands(app, exit_code);
   game::addModesCommand(app, exit_code);

@@ -97,6 +97,7 @@ Vehicle::Vehicle(World& world, const CarSettings& car, const tracks::StartPose& 
     w.m_maxSuspensionForce = 1e6;
     w.m_rollInfluence = 1.0;
     omega_[size_t(i)] = initial_speed_mps / ax.wheel_radius_m;
+    state_.wheels[size_t(i)].omega_radps = omega_[size_t(i)];
     prev_length_[size_t(i)] = ax.static_length_m;
   }
   drivetrain_.setGearImmediate(initial_gear, initial_speed_mps / car_.rear.wheel_radius_m);

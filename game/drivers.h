@@ -1,0 +1,113 @@
+#pragma once
+// Scripted drivers. A driver sees what a person in the seat sees (DriverView: position,
+// heading, speed, the feel of yaw and slide) and answers with a DriverCommand each tick.
+#include <deque>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "game/simulation.h"
+#include "input/driver_command.h"
+#include "tracks/projector.h"
+#include "tracks/track.h"
+
+namespace game {
+
+class Driver {
+ public:
+  virtual ~Driver() = default;
+  virtual input::DriverCommand command(const DriverView& view) = 0;
+  virtual std::string name() const = 0;
+};
+
+// A reference path for the path-following driver: points with curvature and a speed limit.
+struct PathPoint {
+  double x_m = 0, y_m = 0;
+  double s_m = 0;
+  double curvature_1pm = 0;
+  double speed_limit_mps = 1e9;  // from curvature, μ and the braking/traction limits
+};
+
+struct PathDriverSettings {
+  double aggressiveness = 1.0;       // 1.0 drives at the grip limit; > 1 asks for more [-]
+  double mu = 1.0;                   // friction the driver expects [-]
+  double lateral_grip_share = 0.92;  // share of μ g the driver uses in corners at aggressiveness 1 [-]
+  double braking_share = 0.80;       // share of μ g used for braking into corners [-]
+  double traction_share = 0.45;      // acceleration the speed plan assumes, share of μ g [-]
+  double preview_time_s = 1.0;       // look-ahead time of the steering [s]
+  double min_preview_m = 8.0;        // [m]
+  double steer_rate_limit_degps = 800;  // fastest a person turns the wheel [deg/s]
+  double reaction_delay_s = 0.08;    // delay between seeing and steering [s]
+  double max_speed_mps = 90;         // [m/s]
+  double speed_gain = 0.6;           // throttle/brake per m/s of speed error [1/(m/s)]
+  double catch_slip_deg = 40;        // beyond this body slip the driver cannot catch the car [deg]
+  bool brake_at_end = false;         // open path: stop at the end
+  double fixed_speed_mps = 0;        // > 0: hold this speed (cruise) instead of the speed plan [m/s]
+  bool throttle_off_after = false;   // release the throttle once past `throttle_off_s_m` (ISO 3888-2)
+  double throttle_off_s_m = 0;       // [m] along the path
+  int gear = 0;                      // 0 = automatic shifting; otherwise hold this gear
+};
+
+// Follows a path by pure pursuit from a preview point, with a speed plan built from the path's
+// curvature and the surface's μ (scaled by aggressiveness), a steering-rate limit and a reaction
+// delay. Pure pursuit aims the car's nose at the preview point, so when the tail steps out the
+// aim point swings to the outside and the driver countersteers, as a person does; past
+// catch_slip_deg it can no longer catch the slide.
+class PathDriver : public Driver {
+ public:
+  PathDriver(std::vector<PathPoint> path, bool closed, const PathDriverSettings& s, double wheelbase_m,
+             double steering_ratio, double max_road_wheel_rad);
+  input::DriverCommand command(const DriverView& view) override;
+  std::string name() const override { return "path"; }
+  const std::vector<PathPoint>& path() const { return path_; }
+
+  // Builds a path from a track's centre line (or racing line if it has one).
+  static std::vector<PathPoint> fromTrack(const tracks::Track& track);
+  // Speed limits along a path: v = sqrt(a_lat / |κ|), then backward (braking) and forward
+  // (traction) passes.
+  static void planSpeed(std::vector<PathPoint>& path, bool closed, double a_lat_mps2, double a_brake_mps2,
+                        double a_drive_mps2, double v_max);
+
+ private:
+  int nearest(double x, double y);
+  std::vector<PathPoint> path_;
+  bool closed_;
+  PathDriverSettings s_;
+  double wheelbase_m_, steering_ratio_, max_road_wheel_rad_;
+  int hint_ = 0;
+  double steer_ = 0;
+  double speed_integral_ = 0;
+  std::deque<double> delayed_steer_;
+  double path_length_ = 0;
+};
+
+// Open loop: the command is a function of time since the start of the manoeuvre.
+class OpenLoopDriver : public Driver {
+ public:
+  using Script = std::function<input::DriverCommand(double t_s, const DriverView& view)>;
+  OpenLoopDriver(Script script, std::string name) : script_(std::move(script)), name_(std::move(name)) {}
+  input::DriverCommand command(const DriverView& view) override { return script_(view.time_s, view); }
+  std::string name() const override { return name_; }
+
+ private:
+  Script script_;
+  std::string name_;
+};
+
+// Replays an input log: CSV `tick,steer_wheel_rad,throttle,brake,clutch,gear,auto_shift`.
+class ReplayDriver : public Driver {
+ public:
+  explicit ReplayDriver(const std::string& path);  // throws esplab::LoadError (file, line, reason)
+  input::DriverCommand command(const DriverView& view) override;
+  std::string name() const override { return "replay"; }
+  size_t size() const { return log_.size(); }
+
+ private:
+  std::vector<input::DriverCommand> log_;
+};
+
+// Writes an input log that ReplayDriver reads back bit for bit (doubles in round-trip form).
+std::string inputLogCsv(const std::vector<input::DriverCommand>& log);
+
+}  // namespace game

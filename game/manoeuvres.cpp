@@ -1,0 +1,497 @@
+#include "game/manoeuvres.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <stdexcept>
+
+#include "common/load_error.h"
+#include "esp/mode.h"
+#include "game/drivers.h"
+#include "game/output.h"
+#include "game/simulation.h"
+#include "physics/car_settings.h"
+#include "tracks/track_loader.h"
+
+namespace game {
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kG = 9.81;
+
+double wrap(double a) {
+  while (a > kPi) a -= 2 * kPi;
+  while (a < -kPi) a += 2 * kPi;
+  return a;
+}
+
+// Tracks are immutable once built; building the race track takes a few hundred ms, so a
+// process keeps each one (per μ override) for all its runs.
+std::shared_ptr<const tracks::Track> cachedTrack(const std::string& name, double mu) {
+  static std::mutex m;
+  static std::map<std::pair<std::string, double>, std::shared_ptr<const tracks::Track>> cache;
+  std::lock_guard<std::mutex> lock(m);
+  const auto key = std::make_pair(name, mu);
+  auto it = cache.find(key);
+  if (it != cache.end()) return it->second;
+  auto t = std::make_shared<tracks::Track>(tracks::loadTrack(name));
+  if (mu > 0)
+    for (auto& info : t->surface_info_) info.mu = mu;
+  cache[key] = t;
+  return t;
+}
+
+// A straight path along +x at lateral offset y(x).
+std::vector<PathPoint> straightPath(double x0, double x1, const std::function<double(double)>& y, double ds = 0.5) {
+  std::vector<PathPoint> p;
+  double s = 0;
+  for (double x = x0; x <= x1 + 1e-9; x += ds) {
+    PathPoint q{x, y(x), 0, 0, 1e9};
+    if (!p.empty()) s += std::hypot(q.x_m - p.back().x_m, q.y_m - p.back().y_m);
+    q.s_m = s;
+    p.push_back(q);
+  }
+  for (size_t i = 1; i + 1 < p.size(); ++i) {
+    const double h1 = std::atan2(p[i].y_m - p[i - 1].y_m, p[i].x_m - p[i - 1].x_m);
+    const double h2 = std::atan2(p[i + 1].y_m - p[i].y_m, p[i + 1].x_m - p[i].x_m);
+    p[i].curvature_1pm = wrap(h2 - h1) / (p[i + 1].s_m - p[i - 1].s_m) * 2;
+  }
+  return p;
+}
+
+// Smooth step from 0 to 1 over [a, b] (cosine), for lane transitions.
+double blend(double x, double a, double b) {
+  if (x <= a) return 0;
+  if (x >= b) return 1;
+  return 0.5 - 0.5 * std::cos(kPi * (x - a) / (b - a));
+}
+
+struct Lane {
+  double x0 = 0, x1 = 0, y = 0;
+};
+
+// The ISO 3888-2 lanes from the cones: centre between the two cone lines of each gate label.
+std::vector<Lane> lanesFromCones(const tracks::Track& t) {
+  std::map<std::string, std::vector<const tracks::Cone*>> by_gate;
+  for (const auto& c : t.cones()) by_gate[c.gate].push_back(&c);
+  std::vector<Lane> lanes;
+  for (const auto& [gate, cones] : by_gate) {
+    Lane l{1e9, -1e9, 0};
+    double ylo = 1e9, yhi = -1e9;
+    for (const auto* c : cones) {
+      l.x0 = std::min(l.x0, c->x_m);
+      l.x1 = std::max(l.x1, c->x_m);
+      ylo = std::min(ylo, c->y_m);
+      yhi = std::max(yhi, c->y_m);
+    }
+    l.y = 0.5 * (ylo + yhi);
+    lanes.push_back(l);
+  }
+  std::sort(lanes.begin(), lanes.end(), [](const Lane& a, const Lane& b) { return a.x0 < b.x0; });
+  return lanes;
+}
+
+// One manoeuvre, ready to run: simulation set-up, driver, end condition and result extraction.
+struct Plan {
+  SimulationSetup setup;
+  std::unique_ptr<Driver> driver;
+  double max_time_s = 60;
+  std::function<bool(Simulation&)> done;               // true: the manoeuvre is over
+  std::function<void(Simulation&)> observe;            // called after every tick
+  std::function<void(Simulation&, RunResult&)> finish; // manoeuvre results
+  std::string default_track;
+};
+
+struct Context {
+  const RunSettings& rs;
+  physics::CarSettings car;
+  esp::ModeSettings mode;
+  std::shared_ptr<const tracks::Track> track;
+  double mu;  // friction the driver expects
+};
+
+PathDriverSettings driverSettings(const Context& c) {
+  PathDriverSettings d;
+  d.aggressiveness = c.rs.aggressiveness;
+  d.mu = c.mu;
+  return d;
+}
+
+std::unique_ptr<PathDriver> pathDriver(const Context& c, std::vector<PathPoint> path, bool closed,
+                                       const PathDriverSettings& d) {
+  return std::make_unique<PathDriver>(std::move(path), closed, d, c.car.wheelbase_m, c.car.steering.ratio,
+                                      c.car.steering.max_road_wheel_deg * kPi / 180);
+}
+
+SimulationSetup baseSetup(const Context& c) {
+  SimulationSetup s;
+  s.track = c.track;
+  s.car = c.car;
+  s.mode = c.mode;
+  s.step_s = c.rs.step_s;
+  s.telemetry_hz = c.rs.telemetry_hz;
+  return s;
+}
+
+// Straight-line stop from speed with full pedal (brake, split-mu).
+void planStop(Plan& p, const Context& c, double speed_kmh, int gear, const char* kind) {
+  p.setup = baseSetup(c);
+  p.setup.use_track_start = false;
+  p.setup.start = tracks::StartPose{295, 0, 0, 0};
+  p.setup.initial_speed_mps = speed_kmh / 3.6;
+  p.setup.initial_gear = gear;
+  PathDriverSettings d = driverSettings(c);
+  d.aggressiveness = 1.0;
+  auto path = straightPath(0, 1000, [](double) { return 0.0; });
+  auto driver = pathDriver(c, path, false, d);
+  auto* raw = driver.get();
+  p.driver = std::make_unique<OpenLoopDriver>(
+      [raw, gear](double, const DriverView& v) {
+        input::DriverCommand cmd = raw->command(v);  // steering only: hold the lane
+        cmd.throttle = 0;
+        cmd.brake = 1.0;
+        cmd.auto_shift = false;
+        cmd.gear = gear;
+        return cmd;
+      },
+      "full-brake");
+  // Keep the path driver alive inside the lambda's owner.
+  struct Holder : Driver {
+    std::unique_ptr<Driver> inner, path;
+    input::DriverCommand command(const DriverView& v) override { return inner->command(v); }
+    std::string name() const override { return inner->name(); }
+  };
+  auto holder = std::make_unique<Holder>();
+  holder->inner = std::move(p.driver);
+  holder->path = std::move(driver);
+  p.driver = std::move(holder);
+  p.max_time_s = 40;
+  struct StopState {
+    double x0 = 0, y0 = 0, yaw0 = 0, yaw_dev = 0, steer_max = 0, lat_max = 0, lock_time = 0, decel_max = 0;
+    double decel_filtered = 0;
+  };
+  auto st = std::make_shared<StopState>();
+  st->x0 = 295;
+  p.done = [](Simulation& s) { return s.state().speed_mps < 0.1 && s.time_s() > 0.5; };
+  p.observe = [st](Simulation& s) {
+    const auto& v = s.state();
+    st->yaw_dev = std::max(st->yaw_dev, std::abs(wrap(v.yaw_rad - st->yaw0)));
+    st->steer_max = std::max(st->steer_max, std::abs(v.steer_wheel_rad));
+    st->lat_max = std::max(st->lat_max, std::abs(v.y_m));
+    bool any_locked = false;
+    for (const auto& w : v.wheels) any_locked = any_locked || w.locked;
+    if (any_locked) st->lock_time += 1e-3;
+    // Retardation as a data logger shows it: 50 ms low-pass of the accelerometer.
+    st->decel_filtered += (-v.ax_mps2 - st->decel_filtered) * 0.02;
+    st->decel_max = std::max(st->decel_max, st->decel_filtered);
+  };
+  const double v0 = speed_kmh / 3.6;
+  const std::string k = kind;
+  p.finish = [st, v0, k, c](Simulation& s, RunResult& r) {
+    const double d = std::hypot(s.state().x_m - st->x0, s.state().y_m - st->y0);
+    r.results["stopping_distance_m"] = d;
+    r.results["max_retardation_mps2"] = st->decel_max;
+    r.results["wheel_lock_time_s"] = st->lock_time;
+    r.results["speed_start_kmh"] = v0 * 3.6;
+    r.results["physical_limit_m"] = v0 * v0 / (2 * c.mu * kG);
+    if (k == "split-mu") {
+      r.results["yaw_deviation_deg"] = st->yaw_dev * 180 / kPi;
+      r.results["steering_needed_deg"] = st->steer_max * 180 / kPi;
+      r.results["lateral_deviation_m"] = st->lat_max;
+    }
+  };
+}
+
+Plan planManoeuvre(const Context& c) {
+  Plan p;
+  const RunSettings& rs = c.rs;
+  const std::string& m = rs.manoeuvre;
+  if (m == "brake") {
+    planStop(p, c, rs.speed_kmh > 0 ? rs.speed_kmh : 100, rs.gear == -2 ? 0 : rs.gear, "brake");
+    p.setup.track = c.track;
+    // The start pose was set for the x-aligned brake-test straight; (0, 0) keeps the y of its line.
+    p.setup.start.y_m = c.track->startPose().y_m;
+  } else if (m == "split-mu") {
+    planStop(p, c, rs.speed_kmh > 0 ? rs.speed_kmh : 100, rs.gear == -2 ? 0 : rs.gear, "split-mu");
+  } else if (m == "accel") {
+    p.setup = baseSetup(c);
+    p.setup.initial_gear = 1;
+    p.driver = std::make_unique<OpenLoopDriver>(
+        [](double, const DriverView&) {
+          input::DriverCommand cmd;
+          cmd.throttle = 1.0;  // full throttle: TCS (if the mode has it) does the rest
+          cmd.auto_shift = true;
+          return cmd;
+        },
+        "full-throttle");
+    p.max_time_s = 40;
+    auto t100 = std::make_shared<double>(-1);
+    p.observe = [t100](Simulation& s) {
+      if (*t100 < 0 && s.state().speed_mps >= 100 / 3.6) *t100 = s.time_s();
+    };
+    p.done = [t100](Simulation&) { return *t100 >= 0; };
+    p.finish = [t100](Simulation& s, RunResult& r) {
+      if (*t100 >= 0) {
+        r.results["t_0_100_s"] = *t100;
+        r.results["mean_long_accel_mps2"] = (100 / 3.6) / *t100;
+      } else {
+        r.failure = "did not reach 100 km/h in " + std::to_string(int(s.time_s())) + " s";
+      }
+    };
+  } else if (m == "skidpad") {
+    // Thesis 2.6.3: standing start, one lap of the 200 m circle as fast as possible, then brake.
+    p.setup = baseSetup(c);
+    p.setup.initial_gear = 1;
+    PathDriverSettings d = driverSettings(c);
+    auto path = PathDriver::fromTrack(*c.track);
+    auto driver = pathDriver(c, path, true, d);
+    auto lap = std::make_shared<bool>(false);
+    const double length = c.track->length_m();
+    struct SkidDriver : Driver {
+      std::unique_ptr<PathDriver> inner;
+      std::shared_ptr<bool> lap;
+      input::DriverCommand command(const DriverView& v) override {
+        input::DriverCommand cmd = inner->command(v);
+        if (*lap) {
+          cmd.throttle = 0;
+          cmd.brake = 0.8;
+        }
+        return cmd;
+      }
+      std::string name() const override { return "path"; }
+    };
+    auto sd = std::make_unique<SkidDriver>();
+    sd->inner = std::move(driver);
+    sd->lap = lap;
+    p.driver = std::move(sd);
+    p.max_time_s = 150;
+    p.observe = [lap, length](Simulation& s) {
+      if (s.distance_m() >= length) *lap = true;
+    };
+    p.done = [lap](Simulation& s) { return *lap && s.state().speed_mps < 0.5; };
+    p.finish = [lap](Simulation&, RunResult& r) { r.results["lap_completed"] = *lap; };
+  } else if (m == "lane-change" || m == "slalom") {
+    const bool lane = m == "lane-change";
+    const double entry_kmh = rs.speed_kmh > 0 ? rs.speed_kmh : 88;
+    p.setup = baseSetup(c);
+    p.setup.use_track_start = false;
+    p.setup.start = tracks::StartPose{170, 0, 0, 0};
+    p.setup.initial_speed_mps = entry_kmh / 3.6;
+    p.setup.initial_gear = 3;
+    std::vector<PathPoint> path;
+    double course_start = 250, course_end = 311;
+    if (lane) {
+      const auto lanes = lanesFromCones(*c.track);
+      if (lanes.size() < 3) throw std::invalid_argument("lane-change needs a track with entry, side and exit lane cones");
+      course_start = lanes.front().x0;
+      course_end = lanes.back().x1;
+      path = straightPath(0, 500, [lanes](double x) {
+        // Hold each lane's centre, cosine transitions between lanes (what a driver aims for).
+        double y = lanes[0].y;
+        for (size_t i = 1; i < lanes.size(); ++i)
+          y += (lanes[i].y - lanes[i - 1].y) * blend(x, lanes[i - 1].x1 - 2.0, lanes[i].x0 + 1.0);
+        return y;
+      });
+    } else {
+      std::vector<double> xs;
+      for (const auto& cone : c.track->cones()) xs.push_back(cone.x_m);
+      std::sort(xs.begin(), xs.end());
+      if (xs.size() < 2) throw std::invalid_argument("slalom needs a track with a row of cones");
+      course_start = xs.front();
+      course_end = xs.back();
+      const double pitch = xs[1] - xs[0], amp = 1.6;
+      const double x0 = xs.front();
+      path = straightPath(0, 500, [=](double x) {
+        // Weave: pass the first cone on the left, the next on the right, …
+        if (x < x0 - pitch) return amp * blend(x, x0 - 2 * pitch, x0 - pitch) * 0.0;
+        if (x > course_end + pitch) return 0.0;
+        const double w = blend(x, x0 - pitch, x0 - 0.5 * pitch) * (1 - blend(x, course_end + 0.5 * pitch, course_end + pitch));
+        return w * amp * std::cos(kPi * (x - x0) / pitch);
+      });
+    }
+    PathDriverSettings d = driverSettings(c);
+    d.fixed_speed_mps = entry_kmh / 3.6;
+    d.gear = 3;
+    d.preview_time_s = 0.6 / std::max(0.3, rs.aggressiveness);
+    d.min_preview_m = 5.0;
+    d.steer_rate_limit_degps = 800 * rs.aggressiveness;
+    d.throttle_off_after = lane;  // ISO 3888-2: throttle released at the entry gate
+    d.throttle_off_s_m = course_start;
+    p.driver = pathDriver(c, path, false, d);
+    p.max_time_s = 30;
+    const double end_x = course_end + 60;
+    p.done = [end_x](Simulation& s) { return s.state().x_m > end_x || (s.time_s() > 3 && s.state().speed_mps < 1); };
+    const int n_cones = int(c.track->cones().size());
+    p.finish = [entry_kmh, lane, n_cones, end_x](Simulation& s, RunResult& r) {
+      r.results["entry_speed_kmh"] = entry_kmh;
+      const bool through = s.state().x_m > end_x;
+      const bool pass = through && s.conesHit() == 0 && !s.spun();
+      if (lane) {
+        r.results["pass"] = pass;
+      } else {
+        r.results["cones_passed"] = through && !s.spun() ? n_cones - s.conesHit() : 0;
+        r.results["pass"] = pass;
+      }
+    };
+  } else if (m == "race") {
+    p.setup = baseSetup(c);
+    p.setup.initial_speed_mps = 60 / 3.6;
+    p.setup.initial_gear = 2;
+    PathDriverSettings d = driverSettings(c);
+    p.driver = pathDriver(c, PathDriver::fromTrack(*c.track), true, d);
+    const int laps = std::max(1, rs.laps);
+    p.max_time_s = 200.0 * laps + 30;
+    p.done = [laps](Simulation& s) { return int(s.lapTimer().laps().size()) >= laps; };
+    p.finish = [laps](Simulation& s, RunResult& r) {
+      const auto& l = s.lapTimer().laps();
+      if (int(l.size()) < laps && r.failure.empty())
+        r.failure = "completed " + std::to_string(l.size()) + " of " + std::to_string(laps) + " laps";
+      double best = 0;
+      bool cut = false;
+      for (const auto& lap : l) {
+        if (!lap.cut && (best == 0 || lap.time_s < best)) best = lap.time_s;
+        cut = cut || lap.cut;
+      }
+      if (best > 0) r.results["lap_time_s"] = best;
+      r.results["cut"] = cut;
+    };
+  } else {
+    throw std::invalid_argument("unknown manoeuvre '" + m + "' (one of: brake, accel, skidpad, lane-change, slalom, race, split-mu)");
+  }
+  return p;
+}
+
+std::string defaultTrack(const std::string& m) {
+  if (m == "brake") return "brake-test";
+  if (m == "accel") return "accel-test";
+  if (m == "skidpad") return "skidpad";
+  if (m == "lane-change") return "lane-change";
+  if (m == "slalom") return "slalom";
+  if (m == "race") return "race";
+  if (m == "split-mu") return "split-mu";
+  return "";
+}
+
+std::string defaultMode(const std::string& m) {
+  if (m == "brake" || m == "split-mu") return "abs";
+  if (m == "accel") return "abs-tcs";
+  if (m == "race") return "race";
+  return "race-low";
+}
+
+RunResult runOnce(const RunSettings& rs) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::string track_name = rs.track.empty() ? defaultTrack(rs.manoeuvre) : rs.track;
+  if (track_name.empty()) throw std::invalid_argument("unknown manoeuvre '" + rs.manoeuvre + "'");
+  const std::string mode_name = rs.mode.empty() ? defaultMode(rs.manoeuvre) : rs.mode;
+  const std::string car_path = rs.car.empty() ? physics::defaultCarPath() : rs.car;
+  Context c{rs, physics::loadCar(car_path), esp::loadMode(mode_name), cachedTrack(track_name, rs.mu), 1.0};
+  if (rs.tcs_slip_pct > 0) c.mode = c.mode.withTcsSlipTarget(rs.tcs_slip_pct / 100);
+  const auto& start = c.track->startPose();
+  c.mu = rs.mu > 0 ? rs.mu : c.track->muAt(start.x_m, start.y_m);
+
+  Plan plan = planManoeuvre(c);
+  std::unique_ptr<Driver> replay;
+  if (!rs.replay_path.empty()) replay = std::make_unique<ReplayDriver>(rs.replay_path);
+  Driver& driver = replay ? *replay : *plan.driver;
+
+  RunResult r;
+  r.manoeuvre = rs.manoeuvre;
+  r.track = track_name;
+  r.mode = c.mode.name;
+  r.driver = driver.name();
+  r.aggressiveness = rs.aggressiveness;
+  r.car_hash = fileHash(car_path);
+  const std::string mode_file = mode_name.size() > 5 && mode_name.substr(mode_name.size() - 5) == ".json"
+                                    ? mode_name
+                                    : esp::modeFilePath(mode_name);
+  r.mode_hash = fileHash(mode_file);
+
+  Simulation sim(plan.setup);
+  const long long max_ticks = replay ? (long long)static_cast<ReplayDriver*>(replay.get())->size()
+                                     : std::llround(plan.max_time_s / rs.step_s);
+  bool timed_out = true;
+  for (long long n = 0; n < max_ticks; ++n) {
+    const input::DriverCommand cmd = driver.command(sim.view());
+    if (!sim.step(cmd)) {
+      timed_out = false;
+      break;
+    }
+    if (plan.observe) plan.observe(sim);
+    if (!replay && plan.done && plan.done(sim)) {
+      timed_out = false;
+      break;
+    }
+  }
+  if (replay) timed_out = false;
+  sim.fillResult(r);
+  if (timed_out && r.failure.empty())
+    r.failure = "did not finish within " + std::to_string(int(plan.max_time_s)) + " s";
+  if (plan.finish) plan.finish(sim, r);
+  r.completed = r.failure.empty();
+  if (!rs.record_inputs_path.empty()) writeFileAtomic(rs.record_inputs_path, inputLogCsv(sim.inputLog()));
+  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+}  // namespace
+
+std::vector<std::string> manoeuvreNames() {
+  return {"brake", "accel", "skidpad", "lane-change", "slalom", "race", "split-mu"};
+}
+
+RunResult runManoeuvre(const RunSettings& rs) {
+  if (rs.manoeuvre == "lane-change" && rs.find_max_speed) {
+    // Highest passing entry speed: scan down from 110 km/h in 4 km/h steps, then bisect to 1 km/h.
+    RunSettings s = rs;
+    s.find_max_speed = false;
+    auto passes = [&](double v, RunResult* out) {
+      s.speed_kmh = v;
+      RunResult r = runOnce(s);
+      const bool ok = r.completed && r.results.value("pass", false);
+      if (out) *out = std::move(r);
+      return ok;
+    };
+    double lo = 0, hi = 0;
+    RunResult best;
+    double simulated = 0;
+    for (double v = 110; v >= 30; v -= 4) {
+      RunResult r;
+      const bool ok = passes(v, &r);
+      simulated += r.simulated_s;
+      if (ok) {
+        lo = v;
+        hi = v + 4;
+        best = std::move(r);
+        break;
+      }
+    }
+    if (lo == 0) {
+      RunResult r = runOnce(s);
+      r.results["max_pass_speed_kmh"] = nullptr;
+      return r;
+    }
+    while (hi - lo > 1.0) {
+      const double mid = 0.5 * (lo + hi);
+      RunResult r;
+      const bool ok = passes(mid, &r);
+      simulated += r.simulated_s;
+      if (ok) {
+        lo = mid;
+        best = std::move(r);
+      } else {
+        hi = mid;
+      }
+    }
+    best.results["max_pass_speed_kmh"] = lo;
+    best.simulated_s = simulated;
+    return best;
+  }
+  return runOnce(rs);
+}
+
+}  // namespace game
