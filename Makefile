@@ -37,7 +37,7 @@ test-sanitize: deps
 	  ctest --output-on-failure -j $(JOBS)
 
 run: build
-	./$(BUILD)/esplab car-test
+	./$(BUILD)/esplab compare
 
 bench: build
 	./$(BUILD)/esplab bench

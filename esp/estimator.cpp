@@ -95,14 +95,37 @@ void Estimator::updateSpeed(const SensorFrame& m, double dt, const Context& cont
       lo = predicted - kDrivingSlopeMargin * dt;
       hi = predicted + kDrivingSlopeMargin * dt;
     }
+    // Wheels that all run at the car's own deceleration for a while are rolling, not slipping
+    // (the ABS has let them recover): then the fastest of them is the speed, and the
+    // reference may come down to it. Without this an accelerometer that reads a little low
+    // under braking (pitch) would keep the reference above every wheel and hold ABS open.
+    bool wheels_stable = braking;
+    for (int i = 0; i < 4; ++i)
+      wheels_stable = wheels_stable && std::abs(est_.wheel_accel_mps2[i] - m.long_accel_mps2) < 1.5;
+    stable_time_s_ = wheels_stable ? stable_time_s_ + dt : 0;
+    if (stable_time_s_ > 0.1) lo = std::min(lo, candidate);
     est_.speed_mps = std::clamp(candidate, lo, hi);
     // At standstill the integrated accelerometer offset must not keep a phantom speed.
     if (stopped) est_.speed_mps = std::max(0.0, candidate);
     est_.speed_mps = std::max(est_.speed_mps, 0.0);
   }
 
-  const double denom = std::max(std::abs(est_.speed_mps), kSlipSpeedFloor);
-  for (int i = 0; i < 4; ++i) est_.wheel_slip[i] = (at_cog[i] - est_.speed_mps) / denom;
+  // Slip against each wheel's own free-rolling speed: the contact-point velocity (speed, body
+  // slip and yaw rate) along the wheel's heading. In a slide the outer front wheel rolls much
+  // slower than the car's speed without slipping at all; ABS must not read that as a lock.
+  const double a = vehicle_.cog_to_front_axle_m, b = vehicle_.wheelbase_m - a;
+  const double delta = std::clamp(m.steer_wheel_rad / vehicle_.steering_ratio, -vehicle_.max_steer_rad,
+                                  vehicle_.max_steer_rad);
+  const double vx = est_.speed_mps, vy = vx * std::tan(std::clamp(est_.beta_rad, -1.2, 1.2));
+  for (int i = 0; i < 4; ++i) {
+    const double x = i < 2 ? a : -b;
+    const double d = i < 2 ? delta : 0.0;
+    const double vfx = vx - est_.yaw_rate_radps * half_track[i];
+    const double vfy = vy + est_.yaw_rate_radps * x;
+    const double free_rolling = vfx * std::cos(d) + vfy * std::sin(d);
+    const double denom = std::max(std::abs(free_rolling), kSlipSpeedFloor);
+    est_.wheel_slip[i] = (est_.wheel_speed_mps[i] - free_rolling) / denom;
+  }
 }
 
 void Estimator::updateBeta(const SensorFrame& m, double dt) {

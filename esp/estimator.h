@@ -61,6 +61,7 @@ class Estimator {
   VehicleEstimate est_;
   bool initialised_ = false;
   std::array<double, 4> prev_rim_mps_{};
+  double stable_time_s_ = 0;  // wheels running at the car's deceleration for this long [s]
   double standstill_time_s_ = 0;
 };
 

@@ -40,6 +40,7 @@ struct ActuatorDemand {
 // Vehicle constants the ECU is calibrated with (from the car file, filled by game/).
 struct VehicleParams {
   double wheelbase_m = 2.350;
+  double cog_to_front_axle_m = 1.457;   // CoG to front axle [m] (62 % rear weight)
   double track_front_m = 1.486;
   double track_rear_m = 1.534;
   double wheel_radius_front_m = 0.324;  // rolling radius [m]

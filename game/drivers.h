@@ -32,8 +32,8 @@ struct PathPoint {
 struct PathDriverSettings {
   double aggressiveness = 1.0;       // 1.0 drives at the grip limit; > 1 asks for more [-]
   double mu = 1.0;                   // friction the driver expects [-]
-  double lateral_grip_share = 0.92;  // share of μ g the driver uses in corners at aggressiveness 1 [-]
-  double braking_share = 0.80;       // share of μ g used for braking into corners [-]
+  double lateral_grip_share = 0.85;  // share of μ g the driver uses in corners at aggressiveness 1 [-]
+  double braking_share = 0.70;       // share of μ g used for braking into corners [-]
   double traction_share = 0.45;      // acceleration the speed plan assumes, share of μ g [-]
   double preview_time_s = 1.0;       // look-ahead time of the steering [s]
   double min_preview_m = 8.0;        // [m]

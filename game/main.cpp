@@ -17,6 +17,8 @@ int main(int argc, char** argv) {
   game::addBenchCommand(app, exit_code);
   game::addTracksCommands(app, exit_code);
   game::addModesCommand(app, exit_code);
+  game::addCompareCommand(app, exit_code);
+  game::addLapsCommand(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -18,7 +18,7 @@ struct RunSettings {
   int gear = -2;                  // brake: gear held during the stop (0 = N); -2 = default
   double speed_kmh = 0;           // entry / initial speed; 0 = the manoeuvre's default [km/h]
   double tcs_slip_pct = 0;        // > 0: override the mode's TCS slip target [%]
-  int laps = 2;                   // race: laps driven (lap 1 is from a flying start)
+  int laps = 1;                   // race: timed laps (the clock starts at the first line crossing)
   bool find_max_speed = false;    // lane-change: search the highest passing entry speed
   double telemetry_hz = 100;      // [Hz]; 0 = none
   std::string replay_path;        // replay this input log instead of the manoeuvre's driver

@@ -35,6 +35,7 @@ std::string fileHash(const std::string& path) {
 esp::VehicleParams vehicleParams(const physics::CarSettings& car) {
   esp::VehicleParams p;
   p.wheelbase_m = car.wheelbase_m;
+  p.cog_to_front_axle_m = car.cogToFront();
   p.track_front_m = car.front.track_m;
   p.track_rear_m = car.rear.track_m;
   p.wheel_radius_front_m = car.front.wheel_radius_m;

@@ -78,6 +78,11 @@ void Drivetrain::updateShift(double h, double carrier_radps) {
       state_.shift_timer_s = 0;
       state_.gear = state_.target_gear;
       state_.since_shift_s = 0;
+      // The driver matches revs during the shift (throttle blip on a downshift, lift on an
+      // upshift), so the clutch closes without a torque spike that would unsettle the rear
+      // axle mid-corner.
+      const double matched = std::abs(overallRatio(state_.gear) * carrier_radps);
+      state_.engine_radps = std::max(matched, engine_.idle_rpm / kRpmPerRadps);
     }
     return;
   }

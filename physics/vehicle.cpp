@@ -8,6 +8,7 @@ namespace physics {
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
+constexpr double kWheelHopLag_s = 0.008;  // ~20 Hz wheel-hop mode of a 19" wheel [s]
 
 btVector3 toBt(const double v[3]) { return btVector3(v[0], v[1], v[2]); }
 
@@ -140,7 +141,13 @@ void Vehicle::updateCustom(double h) {
     updateWheelTransform(i, false);
     rayCast(w);
     hits_[size_t(i)] = world_.raycaster().lastHit();
-    length[size_t(i)] = w.m_raycastInfo.m_suspensionLength;
+    // The unsprung mass and the tyre's radial compliance keep the suspension from following
+    // every facet of the ground at once: a first-order lag of about a wheel-hop period.
+    const double raw = w.m_raycastInfo.m_suspensionLength;
+    double& filtered = filtered_length_[size_t(i)];
+    if (first_step_ || !w.m_raycastInfo.m_isInContact) filtered = raw;
+    filtered += (raw - filtered) * (1 - std::exp(-h / kWheelHopLag_s));
+    length[size_t(i)] = filtered;
   }
   for (int i = 0; i < 4; ++i) {
     const size_t k = size_t(i);
@@ -416,6 +423,12 @@ std::string Vehicle::health() const {
     if (!std::isfinite(o)) return "physics blow-up: non-finite wheel speed";
   if (v.length() > 150) return "physics blow-up: chassis speed above 150 m/s";
   if (w.length() > 60) return "physics blow-up: chassis spin above 60 rad/s";
+  bool on_terrain = false;
+  for (const tracks::HeightTile& t : world_.track().tiles()) {
+    const double u = (p.x() - t.origin_x_m) / t.spacing_m, v2 = (p.y() - t.origin_y_m) / t.spacing_m;
+    on_terrain = on_terrain || (u >= 0 && v2 >= 0 && u <= t.nx - 1 && v2 <= t.ny - 1);
+  }
+  if (!on_terrain) return "drove off the edge of the terrain";
   const double ground = world_.track().heightAt(p.x(), p.y());
   if (p.z() < ground - 0.3) return "car fell through the ground";
   return "";

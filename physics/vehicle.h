@@ -119,6 +119,7 @@ class Vehicle : private ChassisParts, public btRaycastVehicle {
   std::array<double, 4> omega_{};
   std::array<double, 4> pressure_{};
   std::array<double, 4> prev_length_{};
+  std::array<double, 4> filtered_length_{};
   std::array<TireSlipState, 4> slip_{};
   std::array<TerrainHit, 4> hits_{};
   btVector3 prev_velocity_{0, 0, 0};

@@ -73,6 +73,10 @@ World::World(const tracks::Track& track, const WorldSettings& settings)
                            t.origin_y_m + 0.5 * (t.ny - 1) * t.spacing_m, 0.5 * (lo + hi)));
     obj->setWorldTransform(tr);
     obj->setFriction(1.0);
+    obj->setCollisionFlags(obj->getCollisionFlags() | btCollisionObject::CF_STATIC_OBJECT);
+    // Static terrain counts as asleep, so sleeping cones resting on it cost nothing per step
+    // (Bullet skips pairs of two inactive objects; the chassis keeps its pairs alive).
+    obj->setActivationState(ISLAND_SLEEPING);
     dynamics_->addCollisionObject(obj.get(), kGroupTerrain, kGroupChassis | kGroupCone);
     terrain_objects_.push_back(obj.get());
     terrain_shapes_.push_back(std::move(shape));
