@@ -68,7 +68,7 @@ struct EspSettings {
   double min_speed_mps = 4;                // no ESP braking below [m/s]
   double min_moment_nm = 100;              // smaller demands are not applied (valve chatter) [N*m]
   double max_active_brake = 0.8;           // largest ESP brake command on one wheel [-], 0..1
-  double brake_rise_per_s = 8;             // active brake slew rate up [1/s]; down is twice this
+  double brake_rise_per_s = 15;            // active brake slew rate up [1/s]; down is twice this
   double engine_cut_per_knm = 0.4;         // engine torque reduction per kN*m of |dM| [1/(kN*m)]
   bool understeer_control = true;          // also brake the inner rear wheel on understeer
 };

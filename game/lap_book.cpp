@@ -188,6 +188,7 @@ int64_t LapBook::record(const RunResult& r, const std::string& source, const std
     Statement sec(db_, path_, "INSERT INTO sectors (run_id, lap, sector, sector_s) VALUES (?1, ?2, ?3, ?4)");
     for (size_t i = 0; i < r.sectors_s.size(); ++i)
       for (size_t k = 0; k < r.sectors_s[i].size(); ++k) {
+        if (!std::isfinite(r.sectors_s[i][k])) continue;  // a line the car never crossed
         sec.bind(1, id);
         sec.bind(2, int(i + 1));
         sec.bind(3, int(k + 1));

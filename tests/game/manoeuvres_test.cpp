@@ -1,0 +1,137 @@
+// Closed-loop tests: the whole chain (driver → ESP ECU → vehicle → Bullet) on the thesis's
+// manoeuvres. Each asserts the direction the thesis found, with physics as the bound.
+#include "game/manoeuvres.h"
+
+#include <cmath>
+#include <filesystem>
+
+#include <gtest/gtest.h>
+
+#include "esp/mode.h"
+#include "game/simulation.h"
+#include "physics/car_settings.h"
+#include "tracks/track_loader.h"
+
+namespace {
+constexpr double kG = 9.81;
+
+game::RunResult run(const std::string& manoeuvre, const std::string& mode, double tcs_pct = 0) {
+  game::RunSettings s;
+  s.manoeuvre = manoeuvre;
+  s.mode = mode;
+  s.tcs_slip_pct = tcs_pct;
+  s.telemetry_hz = 10;
+  return game::runManoeuvre(s);
+}
+
+nlohmann::json withoutTiming(const game::RunResult& r) {
+  nlohmann::json j = game::toJson(r);
+  j.erase("timing");
+  return j;
+}
+}  // namespace
+
+// Issue 5: `brake` with ABS on μ 0.4 stops within 1.10 × v²/(2 μ g) (98.3 m from 100 km/h,
+// reference.md) and never shorter than the physical limit; locked wheels take longer.
+TEST(Manoeuvres, AbsStopsWithinTenPercentOfThePhysicalLimitOnSnow) {
+  const game::RunResult abs = run("brake", "abs");
+  const game::RunResult locked = run("brake", "none");
+  ASSERT_TRUE(abs.completed) << abs.failure;
+  const double limit = (100 / 3.6) * (100 / 3.6) / (2 * 0.4 * kG);
+  const double d_abs = abs.results["stopping_distance_m"];
+  const double d_locked = locked.results["stopping_distance_m"];
+  EXPECT_GE(d_abs, limit);
+  EXPECT_LE(d_abs, 1.10 * limit);
+  EXPECT_GT(d_locked, d_abs);
+  EXPECT_GT(double(locked.results["wheel_lock_time_s"]), 5.0);
+  EXPECT_LT(double(abs.results["wheel_lock_time_s"]), 0.5);
+}
+
+// A steering input during a full stop changes the heading with ABS (wheels keep rolling and
+// keep their side force) and hardly at all with locked wheels (thesis 2.6.1).
+TEST(Manoeuvres, AbsKeepsTheCarSteerableWhileBraking) {
+  auto heading_change = [](const std::string& mode_name) {
+    game::SimulationSetup setup;
+    setup.track = std::make_shared<tracks::Track>(tracks::loadTrack("brake-test"));
+    setup.car = physics::loadCar(physics::defaultCarPath());
+    setup.mode = esp::loadMode(mode_name);
+    setup.use_track_start = false;
+    setup.start = tracks::StartPose{300, 0, 0, 0};
+    setup.initial_speed_mps = 100 / 3.6;
+    setup.initial_gear = 0;
+    setup.telemetry_hz = 0;
+    game::Simulation sim(setup);
+    const double yaw0 = sim.state().yaw_rad;
+    for (int n = 0; n < 2500; ++n) {
+      input::DriverCommand c;
+      c.auto_shift = false;
+      c.gear = 0;
+      c.brake = 1.0;
+      c.steer_wheel_rad = n > 500 ? 1.5 : 0.0;  // 86° of steering-wheel after 0.5 s
+      sim.step(c);
+    }
+    return std::abs(sim.state().yaw_rad - yaw0);
+  };
+  const double with_abs = heading_change("abs");
+  const double locked = heading_change("none");
+  EXPECT_GT(with_abs, 0.10);          // > 5.7° of heading change in 2 s
+  EXPECT_GT(with_abs, 3 * locked);
+}
+
+// Thesis table 2.2: TCS at 10 % slip beats full throttle without TCS on μ 0.4.
+TEST(Manoeuvres, TractionControlBeatsFullThrottleOnSnow) {
+  const game::RunResult tcs = run("accel", "abs-tcs", 10);
+  const game::RunResult bare = run("accel", "none");
+  ASSERT_TRUE(tcs.completed) << tcs.failure;
+  ASSERT_TRUE(bare.completed) << bare.failure;
+  const double t_tcs = tcs.results["t_0_100_s"], t_bare = bare.results["t_0_100_s"];
+  EXPECT_LT(t_tcs, t_bare);
+  // A rear-driven car cannot launch faster than about μ g × rear load share (reference.md):
+  // 0-100 on μ 0.4 takes at least 27.8 / (0.4 · 9.81 · 0.75) ≈ 9.4 s.
+  EXPECT_GT(t_tcs, (100 / 3.6) / (0.4 * kG * 0.75));
+}
+
+// Issue 5: `fmvss126`: `normal` passes; without ESP the car keeps yawing after the steer.
+TEST(Manoeuvres, Fmvss126NormalPassesOffFails) {
+  const game::RunResult normal = run("fmvss126", "normal");
+  const game::RunResult off = run("fmvss126", "off");
+  ASSERT_TRUE(normal.completed) << normal.failure;
+  EXPECT_TRUE(normal.results["pass"].get<bool>());
+  EXPECT_FALSE(off.results["pass"].get<bool>());
+}
+
+// Determinism: the same run twice gives identical JSON apart from its timing object.
+TEST(Manoeuvres, SameRunTwiceGivesIdenticalJson) {
+  const game::RunResult a = run("split-mu", "abs");
+  const game::RunResult b = run("split-mu", "abs");
+  EXPECT_EQ(withoutTiming(a).dump(), withoutTiming(b).dump());
+}
+
+// A recorded input log replays the run exactly (same final physics state hash).
+TEST(Manoeuvres, ReplayedInputLogReproducesTheRun) {
+  const auto dir = std::filesystem::temp_directory_path() / "esplab_replay_test";
+  std::filesystem::create_directories(dir);
+  game::RunSettings s;
+  s.manoeuvre = "split-mu";
+  s.mode = "abs";
+  s.telemetry_hz = 0;
+  s.record_inputs_path = (dir / "inputs.csv").string();
+  const game::RunResult original = game::runManoeuvre(s);
+  game::RunSettings r = s;
+  r.record_inputs_path.clear();
+  r.replay_path = s.record_inputs_path;
+  const game::RunResult replayed = game::runManoeuvre(r);
+  EXPECT_EQ(original.state_hash, replayed.state_hash);
+  EXPECT_EQ(original.time_s, replayed.time_s);
+  EXPECT_EQ(original.distance_m, replayed.distance_m);
+}
+
+// Bad input is an error the CLI turns into exit code 2, not a crashed run.
+TEST(Manoeuvres, UnknownManoeuvreOrModeIsAnError) {
+  game::RunSettings s;
+  s.manoeuvre = "donut";
+  EXPECT_THROW(game::runManoeuvre(s), std::invalid_argument);
+  s.manoeuvre = "brake";
+  s.mode = "no-such-mode";
+  EXPECT_ANY_THROW(game::runManoeuvre(s));
+}
