@@ -35,26 +35,15 @@ tracks::Track bumpyGround() {
 // The stock Bullet vehicle as shipped: btRaycastVehicle with btDefaultVehicleRaycaster.
 struct StockCar {
   StockCar(physics::World& world, const physics::CarSettings& car)
-      : world_(world), raycaster(&world.dynamics()) {
-    box = std::make_unique<btBoxShape>(btVector3(0.5 * car.length_m, 0.5 * car.width_m, 0.35));
-    shape = std::make_unique<btCompoundShape>();
-    btTransform local;
-    local.setIdentity();
-    local.setOrigin(btVector3(0.14, 0, 0.23));
-    shape->addChildShape(local, box.get());
-    btTransform tr;
-    tr.setIdentity();
-    tr.setOrigin(btVector3(0, -100, world.track().heightAt(0, -100) + car.cog_height_m));
-    motion = std::make_unique<btDefaultMotionState>(tr);
-    btRigidBody::btRigidBodyConstructionInfo ci(
-        car.mass_kg, motion.get(), shape.get(),
-        btVector3(car.roll_inertia_kgm2, car.pitch_inertia_kgm2, car.yaw_inertia_kgm2));
-    body = std::make_unique<btRigidBody>(ci);
-    body->setActivationState(DISABLE_DEACTIVATION);
-    body->setLinearVelocity(btVector3(20, 0, 0));
-    world.dynamics().addRigidBody(body.get());
+      : world_(world),
+        raycaster(&world.dynamics()),
+        // The same chassis body (box, mass, inertia, pose) as esplab's vehicle, so the
+        // comparison measures the vehicle update and the raycaster, not different bodies.
+        parts(car, world.track(), tracks::StartPose{0, -100, 0, 0}, 20) {
+    body = parts.body.get();
+    world.dynamics().addRigidBody(body);
     btRaycastVehicle::btVehicleTuning tuning;
-    vehicle = std::make_unique<btRaycastVehicle>(tuning, body.get(), &raycaster);
+    vehicle = std::make_unique<btRaycastVehicle>(tuning, body, &raycaster);
     vehicle->setCoordinateSystem(1, 2, 0);
     const double a = car.cogToFront(), b = car.cogToRear();
     for (int i = 0; i < 4; ++i) {
@@ -72,14 +61,12 @@ struct StockCar {
   }
   ~StockCar() {
     world_.dynamics().removeAction(vehicle.get());
-    world_.dynamics().removeRigidBody(body.get());
+    world_.dynamics().removeRigidBody(body);
   }
   physics::World& world_;
   btDefaultVehicleRaycaster raycaster;
-  std::unique_ptr<btBoxShape> box;
-  std::unique_ptr<btCompoundShape> shape;
-  std::unique_ptr<btDefaultMotionState> motion;
-  std::unique_ptr<btRigidBody> body;
+  physics::ChassisParts parts;
+  btRigidBody* body = nullptr;
   std::unique_ptr<btRaycastVehicle> vehicle;
 };
 

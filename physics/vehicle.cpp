@@ -29,8 +29,12 @@ void hashVec(uint64_t& h, const btVector3& v) {
 
 ChassisParts::ChassisParts(const CarSettings& car, const tracks::Track& track,
                            const tracks::StartPose& start, double initial_speed_mps) {
-  // Body box from 0.12 m ground clearance to the roof; the body origin is the CoG.
-  const double clearance = 0.12;
+  // Collision box from wheel-centre height to the roof; the body origin is the CoG. The real
+  // underbody (0.12 m clearance) is left out of the collision shape: the bump stops model
+  // bottoming, and a box skimming the ground would have Bullet test it against every terrain
+  // triangle under the car each step (two thirds of the step cost). Cones, kerbs and a
+  // rollover still meet the body.
+  const double clearance = 0.30;
   const double a = car.cogToFront();
   const double front_overhang = 0.90;
   const double x_front = a + front_overhang;
