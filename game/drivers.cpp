@@ -136,6 +136,33 @@ input::DriverCommand PathDriver::command(const DriverView& view) {
   double road = std::atan(2 * wheelbase_m_ * std::sin(eta) / ld);
   const double beta = speed > 2 ? wrap(std::atan2(v.vel_world[1], v.vel_world[0]) - v.yaw_rad) : 0.0;
   const bool lost = std::abs(beta) > s_.catch_slip_deg * kPi / 180;
+
+  // Slide feel. The path's curvature (signed, + left) where the car is gives the yaw rate the
+  // corner asks for, v·κ, and the body slip of a car rolling round it without sliding,
+  // atan(l_r·κ) with l_r ≈ half the wheelbase (at low speed the velocity points inside the nose).
+  // What exceeds these is the tail stepping out: an oversteer yaw-rate excess (rotating faster
+  // than the corner, in the direction of rotation) and a body slip towards the outside.
+  const double kappa = path_[size_t(i)].curvature_1pm;
+  const double r_ref = speed * kappa;
+  const double beta_kin = speed > 2 ? std::atan(0.5 * wheelbase_m_ * kappa) : 0.0;
+  const double r = v.yaw_rate_radps;
+  double yaw_excess = 0;  // > 0: rotating faster than the corner (signed like r)
+  if (speed > 3 && std::abs(r) > std::abs(r_ref) && r * (r - r_ref) > 0) yaw_excess = r - r_ref;
+  const double yaw_excess_mag = std::max(0.0, std::abs(yaw_excess) - s_.slide_yaw_deadband_radps);
+  const double beta_dead = s_.slide_beta_deadband_deg * kPi / 180;
+  double beta_excess = beta - beta_kin;  // signed like β (tail out in a left turn: β < 0)
+  beta_excess = std::copysign(std::max(0.0, std::abs(beta_excess) - beta_dead), beta_excess);
+  // Only the slide towards the outside (tail out, β opposite to the rotation) is corrected by
+  // countersteer; β towards the inside is understeer, which pure pursuit already handles.
+  const bool tail_out = beta_excess * r < 0;
+  // A car that slides sideways but rotates less than the corner asks for (a four-wheel drift,
+  // running wide) needs more steer, not less: the β countersteer is weighed in as the yaw rate
+  // reaches the corner's, and fully once it exceeds it.
+  const double rotation = std::clamp((std::abs(r) - 0.8 * std::abs(r_ref)) / (0.2 * std::abs(r_ref) + 0.05), 0.0, 1.0);
+  const double beta_cs = tail_out && speed > 3 ? beta_excess * rotation : 0.0;
+  // Countersteer: the front wheels turn towards the velocity (road angle + β) and against the
+  // excess rotation.
+  road += s_.countersteer_beta_ratio * beta_cs - s_.countersteer_yaw_s * std::copysign(yaw_excess_mag, yaw_excess);
   if (lost) road = std::copysign(max_road_wheel_rad_, beta);  // full opposite lock, too late
   road = std::clamp(road, -max_road_wheel_rad_, max_road_wheel_rad_);
 
@@ -169,7 +196,37 @@ input::DriverCommand PathDriver::command(const DriverView& view) {
   const double err = target - speed;
   speed_integral_ = std::clamp(speed_integral_ + h * 0.15 * err, -0.3, 0.5);
   const double u = s_.speed_gain * err + speed_integral_;
-  c.throttle = std::clamp(u, 0.0, 1.0);
+  double throttle = std::clamp(u, 0.0, 1.0);
+  // Friction circle: with the lateral grip in use, a driver opens the throttle only as far as the
+  // rest of the grip allows (a rear-engined car's rear axle breaks loose under power otherwise).
+  const double a_grip = std::max(1.0, s_.exit_grip_share * s_.mu * kG);
+  // The lateral demand is what the corner asks for (v²κ) or what the car pulls, whichever is
+  // more: when the rear lets go the measured a_y drops, which must not read as "grip to spare".
+  const double lat_use = std::min(1.0, std::max(std::abs(v.ay_mps2), speed * speed * std::abs(kappa)) / a_grip);
+  const double circle = std::sqrt(std::max(0.0, 1.0 - lat_use * lat_use));
+  throttle = std::min(throttle, std::max(0.15, circle));
+  // Maintenance throttle: mid-corner a driver does not snap the throttle shut when the car is a
+  // little fast; on a rear-engined car a lift engine-brakes the loaded rear axle and the tail
+  // comes round (lift-off oversteer). He holds a neutral throttle, lets the car run a little
+  // wide, and brakes only for what the plan really asks for.
+  const double cornering = std::clamp((lat_use - 0.3) / 0.4, 0.0, 1.0);
+  const double floor = u > -0.3 ? s_.maintenance_throttle * cornering : 0.0;
+  throttle = std::max(throttle, floor);
+  // Slide: he eases the throttle progressively with the slide (not a stab: lift-off oversteer),
+  // so the rear regains grip while the countersteer catches the car. The slide he lifts for:
+  // the tail out (any excess body slip towards the outside, whether or
+  // not the car is over-rotating), the car rotating too fast, or the revs flaring as the driven
+  // rear wheels spin up (heard and felt from the seat).
+  const double beta_tail = tail_out && speed > 3 ? std::abs(beta_excess) : 0.0;
+  const double rear_spin = std::max(v.wheels[2].slip_ratio, v.wheels[3].slip_ratio);
+  const double flare = std::clamp((rear_spin - s_.lift_spin_start) / s_.lift_spin_range, 0.0, 1.0);
+  const double slide = std::max({beta_tail / (s_.lift_beta_deg * kPi / 180), yaw_excess_mag / s_.lift_yaw_radps, flare});
+  // In a slide he eases back to the neutral throttle, not to zero (a lift is what started it).
+  const double hold = speed > 3 ? std::max(floor, s_.maintenance_throttle * std::min(1.0, slide)) : 0.0;
+  if (throttle > hold) throttle = hold + (throttle - hold) * std::clamp(1.0 - slide, 0.0, 1.0);
+  // The foot: the throttle is squeezed open, and lifted quickly but not instantly.
+  throttle_ = std::clamp(throttle, throttle_ - s_.throttle_fall_per_s * h, throttle_ + s_.throttle_rise_per_s * h);
+  c.throttle = throttle_;
   c.brake = std::clamp(-u * 0.5, 0.0, 1.0);
   if (target == 0 && speed < 0.5) c.brake = 1.0;
   if (s_.throttle_off_after && s_here >= s_.throttle_off_s_m) {
@@ -180,6 +237,7 @@ input::DriverCommand PathDriver::command(const DriverView& view) {
     c.throttle = 0;
     c.brake = 1.0;
   }
+  throttle_ = c.throttle;  // the foot is where the pedal is
   return c;
 }
 

@@ -47,13 +47,31 @@ struct PathDriverSettings {
   bool throttle_off_after = false;   // release the throttle once past `throttle_off_s_m` (ISO 3888-2)
   double throttle_off_s_m = 0;       // [m] along the path
   int gear = 0;                      // 0 = automatic shifting; otherwise hold this gear
+  // Slide correction, as a competent driver does it: he feels the tail step out (body slip)
+  // and the car rotating faster than the corner asks for (yaw rate above v·κ of the path)
+  // before the nose points away from the line, and countersteers and eases the throttle.
+  double countersteer_beta_ratio = 1.0;   // road-wheel angle per rad of excess body slip [-]
+  double countersteer_yaw_s = 0.12;       // road-wheel angle per rad/s of yaw-rate excess [s]
+  double slide_beta_deadband_deg = 1.5;   // body slip beyond the kinematic value a driver ignores [deg]
+  double slide_yaw_deadband_radps = 0.04; // yaw-rate excess a driver ignores [rad/s]
+  double lift_beta_deg = 3.0;             // excess body slip at which the throttle is fully lifted [deg]
+  double lift_yaw_radps = 0.20;           // yaw-rate excess at which the throttle is fully lifted [rad/s]
+  double throttle_rise_per_s = 1.5;       // fastest a person squeezes the throttle open [1/s]
+  double throttle_fall_per_s = 4.0;       // a lift is quick but not a stab (lift-off oversteer) [1/s]
+  double exit_grip_share = 0.9;           // friction-circle share the driver uses on corner exit [-]
+  double lift_spin_start = 0.15;          // driven-wheel slip at which the revs flare audibly [-]
+  double lift_spin_range = 0.10;          // further slip over which the throttle is eased off [-]
+  double maintenance_throttle = 0.2;      // throttle held through a fast corner and a slide so the
+                                          // rear is neither driven nor engine-braked [-]
 };
 
 // Follows a path by pure pursuit from a preview point, with a speed plan built from the path's
 // curvature and the surface's μ (scaled by aggressiveness), a steering-rate limit and a reaction
 // delay. Pure pursuit aims the car's nose at the preview point, so when the tail steps out the
-// aim point swings to the outside and the driver countersteers, as a person does; past
-// catch_slip_deg it can no longer catch the slide.
+// aim point swings to the outside and the driver countersteers; on top of that the driver
+// feels the slide early (body slip, yaw rate above what the path's curvature asks for) and
+// countersteers and lifts before the nose has turned away. Past catch_slip_deg it can no
+// longer catch the slide.
 class PathDriver : public Driver {
  public:
   PathDriver(std::vector<PathPoint> path, bool closed, const PathDriverSettings& s, double wheelbase_m,
@@ -78,6 +96,7 @@ class PathDriver : public Driver {
   int hint_ = 0;
   double steer_ = 0;
   double speed_integral_ = 0;
+  double throttle_ = 0;  // last throttle command (rate-limited like a foot)
   std::deque<double> delayed_steer_;
   double path_length_ = 0;
 };

@@ -360,14 +360,17 @@ Plan planManoeuvre(const Context& c) {
       const auto& l = s.lapTimer().laps();
       if (int(l.size()) < laps && r.failure.empty())
         r.failure = "completed " + std::to_string(l.size()) + " of " + std::to_string(laps) + " laps";
-      double best = 0;
-      bool cut = false;
+      // Best clean lap; if every lap was cut (the car left the road by more than the lap
+      // timer's margin), the best lap anyway, with `cut` saying so.
+      double best = 0, best_any = 0;
+      bool all_cut = !l.empty();
       for (const auto& lap : l) {
         if (!lap.cut && (best == 0 || lap.time_s < best)) best = lap.time_s;
-        cut = cut || lap.cut;
+        if (best_any == 0 || lap.time_s < best_any) best_any = lap.time_s;
+        all_cut = all_cut && lap.cut;
       }
-      if (best > 0) r.results["lap_time_s"] = best;
-      r.results["cut"] = cut;
+      if (best > 0 || best_any > 0) r.results["lap_time_s"] = best > 0 ? best : best_any;
+      r.results["cut"] = all_cut;
     };
   } else {
     throw std::invalid_argument("unknown manoeuvre '" + m + "' (one of: brake, accel, skidpad, lane-change, slalom, race, split-mu, fmvss126)");
