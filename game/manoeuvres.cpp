@@ -303,7 +303,7 @@ Plan planManoeuvre(const Context& c) {
         // Hold each lane's centre, cosine transitions between lanes (what a driver aims for).
         double y = lanes[0].y;
         for (size_t i = 1; i < lanes.size(); ++i)
-          y += (lanes[i].y - lanes[i - 1].y) * blend(x, lanes[i - 1].x1 - 2.0, lanes[i].x0 + 1.0);
+          y += (lanes[i].y - lanes[i - 1].y) * blend(x, lanes[i - 1].x1 + (-2.0), lanes[i].x0 + (1.0));
         return y;
       });
     } else {
@@ -336,9 +336,12 @@ Plan planManoeuvre(const Context& c) {
     const double end_x = course_end + 60;
     p.done = [end_x](Simulation& s) { return s.state().x_m > end_x || (s.time_s() > 3 && s.state().speed_mps < 1); };
     const int n_cones = int(c.track->cones().size());
-    p.finish = [entry_kmh, lane, n_cones, end_x](Simulation& s, RunResult& r) {
+    auto furthest = std::make_shared<double>(-1e9);
+    p.observe = [furthest](Simulation& s) { *furthest = std::max(*furthest, s.state().x_m); };
+    p.finish = [entry_kmh, lane, n_cones, course_end, furthest](Simulation& s, RunResult& r) {
       r.results["entry_speed_kmh"] = entry_kmh;
-      const bool through = s.state().x_m > end_x;
+      // Through the course: past its last gate (the car may coast to a stop after it).
+      const bool through = *furthest > course_end + 1.0;
       const bool pass = through && s.conesHit() == 0 && !s.spun();
       if (lane) {
         r.results["pass"] = pass;

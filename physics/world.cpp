@@ -57,6 +57,10 @@ World::World(const tracks::Track& track, const WorldSettings& settings)
   dynamics_->setGravity(btVector3(0, 0, -settings_.gravity_mps2));
   dynamics_->getSolverInfo().m_numIterations = settings_.solver_iterations;
   dynamics_->getSolverInfo().m_solverMode &= ~SOLVER_RANDMIZE_ORDER;
+  // Resolve every penetration by split impulse: with Baumgarte correction a 1 kHz step turns a
+  // few centimetres of penetration into metres per second and a touched cone would take off.
+  dynamics_->getSolverInfo().m_splitImpulse = 1;
+  dynamics_->getSolverInfo().m_splitImpulsePenetrationThreshold = 0;
 
   // Terrain: one static object per tile. Bullet centres the shape between its min and max
   // height and on the grid's middle, and keeps a pointer to the heights (no copy).
@@ -97,7 +101,8 @@ World::World(const tracks::Track& track, const WorldSettings& settings)
     compound->calculateLocalInertia(settings_.cone_mass_kg, inertia);
     btTransform tr;
     tr.setIdentity();
-    const btVector3 base(c.x_m, c.y_m, track.heightAt(c.x_m, c.y_m));
+    // Stand the cone on its collision margin, not sunk into the ground by it.
+    const btVector3 base(c.x_m, c.y_m, track.heightAt(c.x_m, c.y_m) + cone->getMargin());
     tr.setOrigin(base);
     auto ms = std::make_unique<btDefaultMotionState>(tr);
     btRigidBody::btRigidBodyConstructionInfo ci(settings_.cone_mass_kg, ms.get(), compound.get(),

@@ -135,3 +135,38 @@ TEST(Manoeuvres, UnknownManoeuvreOrModeIsAnError) {
   s.mode = "no-such-mode";
   EXPECT_ANY_THROW(game::runManoeuvre(s));
 }
+
+// ISO 3888-2 on μ 0.4 (thesis table 2.4's direction): at 75 km/h the car without stability
+// control spins, while race-low keeps it (body slip within its 25° limit). At 45 km/h, well
+// within μ g for the 3.5 m offset, every mode passes with all cones standing.
+TEST(Manoeuvres, LaneChangeRaceModeStaysStableWhereOffSpins) {
+  game::RunSettings s;
+  s.manoeuvre = "lane-change";
+  s.telemetry_hz = 0;
+  s.speed_kmh = 75;
+  s.mode = "off-low";
+  const game::RunResult off = game::runManoeuvre(s);
+  s.mode = "race-low";
+  const game::RunResult race = game::runManoeuvre(s);
+  EXPECT_TRUE(off.spun);
+  EXPECT_FALSE(race.spun);
+  EXPECT_LT(std::max(race.metrics.body_slip_max_deg, -race.metrics.body_slip_min_deg), 25.0);
+  s.speed_kmh = 45;
+  const game::RunResult slow = game::runManoeuvre(s);
+  EXPECT_EQ(slow.cones_hit, 0);
+  EXPECT_TRUE(slow.results["pass"].get<bool>());
+}
+
+// Slalom, 15 m pitch on μ 0.4: at 30 km/h the weave needs about 0.75 μ g, so all five cones
+// are passed; the cones are real bodies that stay standing when nothing touches them.
+TEST(Manoeuvres, SlalomAtAFeasibleSpeedPassesAllCones) {
+  game::RunSettings s;
+  s.manoeuvre = "slalom";
+  s.mode = "race-low";
+  s.speed_kmh = 30;
+  s.telemetry_hz = 0;
+  const game::RunResult r = game::runManoeuvre(s);
+  EXPECT_EQ(r.cones_hit, 0);
+  EXPECT_EQ(r.results["cones_passed"].get<int>(), 5);
+  EXPECT_FALSE(r.spun);
+}
