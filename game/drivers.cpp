@@ -95,7 +95,8 @@ int PathDriver::nearest(double x, double y) {
       i = (i % n + n) % n;
     else if (i < 0 || i >= n)
       continue;
-    const double dd = std::hypot(path_[size_t(i)].x_m - x, path_[size_t(i)].y_m - y);
+    const double ex = path_[size_t(i)].x_m - x, ey = path_[size_t(i)].y_m - y;
+    const double dd = ex * ex + ey * ey;  // squared: same nearest point, no square root
     if (dd < best_d) {
       best_d = dd;
       best = i;

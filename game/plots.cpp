@@ -79,7 +79,11 @@ void draw(const Plot& plot, const char* device, const std::string& file) {
   if (plot.equal_aspect) {
     const double w = (vx1 - vx0) * plot.width_px, h = (vy1 - vy0) * plot.height_px;
     const double sx = (xr.hi - xr.lo) / w, sy = (yr.hi - yr.lo) / h;  // m per px
-    if (sx > sy) {
+    // A long straight (lane change, slalom) at equal scale is a flat line: past a 4:1
+    // stretch, keep the axes' own ranges so the lateral path and cones stay readable.
+    const bool squashed = std::max(sx, sy) > 4 * std::min(sx, sy);
+    if (squashed) {
+    } else if (sx > sy) {
       const double c = 0.5 * (yr.lo + yr.hi), half = 0.5 * sx * h;
       yr.lo = c - half, yr.hi = c + half;
     } else {
