@@ -41,6 +41,7 @@ struct StockCar {
         // comparison measures the vehicle update and the raycaster, not different bodies.
         parts(car, world.track(), tracks::StartPose{0, -100, 0, 0}, 20) {
     body = parts.body.get();
+    // Default collision filter, as shipped: the stock raycaster's rays also test this chassis.
     world.dynamics().addRigidBody(body);
     btRaycastVehicle::btVehicleTuning tuning;
     vehicle = std::make_unique<btRaycastVehicle>(tuning, body, &raycaster);

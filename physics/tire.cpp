@@ -32,7 +32,14 @@ double TireModel::peakMu(double fz_n, double mu) const {
 
 // Slip stiffness falls on low-μ surfaces (snow and ice have their force peak at moderate slip,
 // not at a fraction of a percent as pure λμ scaling would give).
-double TireModel::stiffnessScale(double mu) const { return std::pow(std::clamp(mu, 0.05, 1.0), 0.6); }
+double TireModel::stiffnessScale(double mu) const {
+  // Cached: the surface under a wheel rarely changes, and pow() is the costliest call here.
+  if (mu != cached_mu_) {
+    cached_mu_ = mu;
+    cached_scale_ = std::pow(std::clamp(mu, 0.05, 1.0), 0.6);
+  }
+  return cached_scale_;
+}
 
 double TireModel::longitudinalStiffness(double fz_n, double mu) const {
   return s_.kx_per_load * fz_n * stiffnessScale(mu);

@@ -54,6 +54,7 @@ class TireModel {
   TireSettings s_;
   double cornering_scale_ = 1.0;  // axle-specific cornering stiffness factor [-]
   double peak_arg_x_ = 1, peak_arg_y_ = 1;
+  mutable double cached_mu_ = -1, cached_scale_ = 1;  // stiffnessScale memo (one model per axle)
 };
 
 }  // namespace physics

@@ -69,8 +69,9 @@ World::World(const tracks::Track& track, const WorldSettings& settings)
     auto shape = std::make_unique<btHeightfieldTerrainShape>(t.nx, t.ny, t.height_m.data(), lo, hi,
                                                              2, false);
     shape->setLocalScaling(btVector3(t.spacing_m, t.spacing_m, 1.0));
-    auto obj = std::make_unique<btCollisionObject>();
-    obj->setCollisionShape(shape.get());
+    // A static (mass 0) rigid body rather than a bare collision object: Bullet's stock
+    // btDefaultVehicleRaycaster only accepts rigid bodies as ground.
+    auto obj = std::make_unique<btRigidBody>(btRigidBody::btRigidBodyConstructionInfo(0, nullptr, shape.get()));
     btTransform tr;
     tr.setIdentity();
     tr.setOrigin(btVector3(t.origin_x_m + 0.5 * (t.nx - 1) * t.spacing_m,
@@ -81,7 +82,8 @@ World::World(const tracks::Track& track, const WorldSettings& settings)
     // Static terrain counts as asleep, so sleeping cones resting on it cost nothing per step
     // (Bullet skips pairs of two inactive objects; the chassis keeps its pairs alive).
     obj->setActivationState(ISLAND_SLEEPING);
-    dynamics_->addCollisionObject(obj.get(), kGroupTerrain, kGroupChassis | kGroupCone);
+    // Terrain answers everyone: our chassis and cones, and the stock raycaster's default-filter rays.
+    dynamics_->addRigidBody(obj.get(), kGroupTerrain, btBroadphaseProxy::AllFilter);
     terrain_objects_.push_back(obj.get());
     terrain_shapes_.push_back(std::move(shape));
     terrain_owned_.push_back(std::move(obj));
@@ -121,7 +123,7 @@ World::World(const tracks::Track& track, const WorldSettings& settings)
 
 World::~World() {
   for (auto& c : cones_) dynamics_->removeRigidBody(c.get());
-  for (auto* o : terrain_objects_) dynamics_->removeCollisionObject(o);
+  for (auto& o : terrain_owned_) dynamics_->removeRigidBody(o.get());
 }
 
 void World::step() {

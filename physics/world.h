@@ -87,7 +87,7 @@ class World {
   std::unique_ptr<btDiscreteDynamicsWorld> dynamics_;
   std::vector<std::unique_ptr<btHeightfieldTerrainShape>> terrain_shapes_;
   std::vector<btCollisionObject*> terrain_objects_;
-  std::vector<std::unique_ptr<btCollisionObject>> terrain_owned_;
+  std::vector<std::unique_ptr<btRigidBody>> terrain_owned_;
   std::vector<std::unique_ptr<btConeShapeZ>> cone_shapes_;
   std::vector<std::unique_ptr<btCompoundShape>> cone_compounds_;
   std::vector<std::unique_ptr<btDefaultMotionState>> cone_motion_;
