@@ -127,6 +127,30 @@ void Vehicle::updateVehicle(btScalar step) {
   else
     updateCustom(step);
   updateState(step);
+  updateTerrainContact();
+}
+
+// Bullet tests the chassis box against every terrain triangle under it whenever the pair is
+// alive, even with the body well clear of the ground: a third of the step cost. The body only
+// meets the ground in a crash or a rollover, so the chassis-terrain pair is enabled only while
+// a corner of the box comes near the ground (with hysteresis). Cones are always in the mask.
+void Vehicle::updateTerrainContact() {
+  const btTransform& tr = getRigidBody()->getCenterOfMassTransform();
+  const btTransform& child = ChassisParts::shape->getChildTransform(0);
+  const btVector3 half = ChassisParts::box->getHalfExtentsWithMargin();
+  double clearance = 1e9;
+  for (int c = 0; c < 8; ++c) {
+    const btVector3 local(c & 1 ? half.x() : -half.x(), c & 2 ? half.y() : -half.y(), c & 4 ? half.z() : -half.z());
+    const btVector3 p = tr * (child * local);
+    clearance = std::min(clearance, p.z() - world_.track().heightAt(p.x(), p.y()));
+  }
+  const bool want = terrain_contact_ ? clearance < 0.20 : clearance < 0.12;
+  if (want == terrain_contact_) return;
+  terrain_contact_ = want;
+  btBroadphaseProxy* proxy = getRigidBody()->getBroadphaseHandle();
+  proxy->m_collisionFilterMask = want ? (kGroupTerrain | kGroupCone) : kGroupCone;
+  world_.dynamics().getBroadphase()->getOverlappingPairCache()->cleanProxyFromPairs(
+      proxy, world_.dynamics().getDispatcher());
 }
 
 void Vehicle::updateCustom(double h) {

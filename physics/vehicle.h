@@ -103,6 +103,7 @@ class Vehicle : private ChassisParts, public btRaycastVehicle {
   void updateCustom(double h);
   void updateStock(double h);
   void updateState(double h);
+  void updateTerrainContact();
   double wheelRadius(int i) const { return i < 2 ? car_.front.wheel_radius_m : car_.rear.wheel_radius_m; }
   double wheelInertia(int i) const {
     return i < 2 ? car_.front.wheel_inertia_kgm2 : car_.rear.wheel_inertia_kgm2;
@@ -124,6 +125,7 @@ class Vehicle : private ChassisParts, public btRaycastVehicle {
   std::array<TerrainHit, 4> hits_{};
   btVector3 prev_velocity_{0, 0, 0};
   bool first_step_ = true;
+  bool terrain_contact_ = true;  // chassis-terrain collision pair enabled
 };
 
 }  // namespace physics
