@@ -7,6 +7,7 @@
 #include <memory>
 #include <numeric>
 
+#include "game/angles.h"
 #include "physics/vehicle.h"
 #include "physics/world.h"
 #include "tracks/track.h"
@@ -14,14 +15,8 @@
 namespace game {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kGravity = 9.81;
 
-double wrapAngle(double a) {
-  while (a > kPi) a -= 2 * kPi;
-  while (a < -kPi) a += 2 * kPi;
-  return a;
-}
 
 // A flat 8 km square test ground with one vehicle on it.
 struct FlatRig {

@@ -8,17 +8,12 @@
 #include <sstream>
 
 #include "common/load_error.h"
+#include "game/angles.h"
 
 namespace game {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kG = 9.81;
-double wrap(double a) {
-  while (a > kPi) a -= 2 * kPi;
-  while (a < -kPi) a += 2 * kPi;
-  return a;
-}
 }  // namespace
 
 std::vector<PathPoint> PathDriver::fromTrack(const tracks::Track& track) {
@@ -112,7 +107,7 @@ input::DriverCommand PathDriver::command(const DriverView& view) {
   c.gear = s_.gear == 0 ? 1 : s_.gear;
   if (path_.size() < 2) return c;
   const auto& v = *view.vehicle;
-  const double h = 1e-3;
+  const double h = view.step_s;
   const int i = nearest(v.x_m, v.y_m);
   const double speed = std::max(v.speed_mps, 0.0);
 
@@ -133,9 +128,9 @@ input::DriverCommand PathDriver::command(const DriverView& view) {
   }
   const double dx = path_[size_t(j)].x_m - v.x_m, dy = path_[size_t(j)].y_m - v.y_m;
   const double ld = std::max(1.0, std::hypot(dx, dy));
-  const double eta = wrap(std::atan2(dy, dx) - v.yaw_rad);
+  const double eta = wrapAngle(std::atan2(dy, dx) - v.yaw_rad);
   double road = std::atan(2 * wheelbase_m_ * std::sin(eta) / ld);
-  const double beta = speed > 2 ? wrap(std::atan2(v.vel_world[1], v.vel_world[0]) - v.yaw_rad) : 0.0;
+  const double beta = speed > 2 ? wrapAngle(std::atan2(v.vel_world[1], v.vel_world[0]) - v.yaw_rad) : 0.0;
   const bool lost = std::abs(beta) > s_.catch_slip_deg * kPi / 180;
 
   // Slide feel. The path's curvature (signed, + left) where the car is gives the yaw rate the

@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "common/load_error.h"
+#include "game/angles.h"
 #include "esp/mode.h"
 #include "game/drivers.h"
 #include "game/fmvss126.h"
@@ -21,14 +22,8 @@
 namespace game {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kG = 9.81;
 
-double wrap(double a) {
-  while (a > kPi) a -= 2 * kPi;
-  while (a < -kPi) a += 2 * kPi;
-  return a;
-}
 
 // Tracks are immutable once built; building the race track takes a few hundred ms, so a
 // process keeps each one (per μ override) for all its runs.
@@ -59,7 +54,7 @@ std::vector<PathPoint> straightPath(double x0, double x1, const std::function<do
   for (size_t i = 1; i + 1 < p.size(); ++i) {
     const double h1 = std::atan2(p[i].y_m - p[i - 1].y_m, p[i].x_m - p[i - 1].x_m);
     const double h2 = std::atan2(p[i + 1].y_m - p[i].y_m, p[i + 1].x_m - p[i].x_m);
-    p[i].curvature_1pm = wrap(h2 - h1) / (p[i + 1].s_m - p[i - 1].s_m) * 2;
+    p[i].curvature_1pm = wrapAngle(h2 - h1) / (p[i + 1].s_m - p[i - 1].s_m) * 2;
   }
   return p;
 }
@@ -189,14 +184,15 @@ void planStop(Plan& p, const Context& c, double speed_kmh, int gear, const char*
   p.done = [](Simulation& s) { return s.state().speed_mps < 0.1 && s.time_s() > 0.5; };
   p.observe = [st](Simulation& s) {
     const auto& v = s.state();
-    st->yaw_dev = std::max(st->yaw_dev, std::abs(wrap(v.yaw_rad - st->yaw0)));
+    st->yaw_dev = std::max(st->yaw_dev, std::abs(wrapAngle(v.yaw_rad - st->yaw0)));
     st->steer_max = std::max(st->steer_max, std::abs(v.steer_wheel_rad));
     st->lat_max = std::max(st->lat_max, std::abs(v.y_m));
     bool any_locked = false;
     for (const auto& w : v.wheels) any_locked = any_locked || w.locked;
-    if (any_locked) st->lock_time += 1e-3;
+    const double h = s.view().step_s;
+    if (any_locked) st->lock_time += h;
     // Retardation as a data logger shows it: 50 ms low-pass of the accelerometer.
-    st->decel_filtered += (-v.ax_mps2 - st->decel_filtered) * 0.02;
+    st->decel_filtered += (-v.ax_mps2 - st->decel_filtered) * std::min(1.0, h / 0.05);
     st->decel_max = std::max(st->decel_max, st->decel_filtered);
   };
   const double v0 = speed_kmh / 3.6;

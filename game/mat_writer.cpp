@@ -1,5 +1,7 @@
 #include "game/mat_writer.h"
 
+#include "game/output.h"
+
 #include <matio.h>
 #include <unistd.h>
 
@@ -90,8 +92,7 @@ void writeTelemetryMat(const std::string& path, const std::vector<TelemetrySampl
                        const std::string& description) {
   const std::filesystem::path target(path);
   if (target.has_parent_path()) std::filesystem::create_directories(target.parent_path());
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid()) + "." +
-                          std::to_string(std::hash<std::string>{}(path) & 0xffff);
+  const std::string tmp = temporaryPathFor(path);
   try {
     MatFile file;
     file.mat = Mat_CreateVer(tmp.c_str(), ("esplab " + description).c_str(), MAT_FT_MAT5);
@@ -115,12 +116,7 @@ void writeTelemetryMat(const std::string& path, const std::vector<TelemetrySampl
     std::remove(tmp.c_str());
     throw;
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, target, ec);
-  if (ec) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error(path + ": " + ec.message());
-  }
+  commitTemporary(tmp, path);
 }
 
 }  // namespace game

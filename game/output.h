@@ -8,4 +8,9 @@ namespace game {
 // Throws std::runtime_error naming the file when it cannot be written.
 void writeFileAtomic(const std::string& path, const std::string& contents);
 
+// For writers that produce a file themselves (MATLAB, PLplot): the temporary name beside
+// `path` to write to, and the rename that puts it in place (removes it and throws on failure).
+std::string temporaryPathFor(const std::string& path);
+void commitTemporary(const std::string& tmp, const std::string& path);
+
 }  // namespace game

@@ -12,6 +12,8 @@
 #include <mutex>
 #include <stdexcept>
 
+#include "game/output.h"
+
 namespace game {
 namespace {
 
@@ -160,15 +162,11 @@ void draw(const Plot& plot, const char* device, const std::string& file) {
 }
 
 void drawAtomic(const Plot& plot, const char* device, const std::string& path) {
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
+  const std::string tmp = temporaryPathFor(path);
   draw(plot, device, tmp);
   std::error_code ec;
   if (!std::filesystem::exists(tmp, ec)) throw std::runtime_error(path + ": PLplot wrote no file");
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error(path + ": " + ec.message());
-  }
+  commitTemporary(tmp, path);
 }
 
 }  // namespace

@@ -1,5 +1,7 @@
 #include "game/simulation.h"
 
+#include "game/angles.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -10,13 +12,7 @@
 namespace game {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kRad2Deg = 180 / kPi;
-double wrap(double a) {
-  while (a > kPi) a -= 2 * kPi;
-  while (a < -kPi) a += 2 * kPi;
-  return a;
-}
 }  // namespace
 
 std::string fileHash(const std::string& path) {
@@ -82,7 +78,7 @@ Simulation::~Simulation() = default;
 double Simulation::bodySlip() const {
   const auto& s = vehicle_->state();
   if (s.speed_mps < 1.0) return 0;
-  return wrap(std::atan2(s.vel_world[1], s.vel_world[0]) - s.yaw_rad);
+  return wrapAngle(std::atan2(s.vel_world[1], s.vel_world[0]) - s.yaw_rad);
 }
 
 esp::SensorFrame Simulation::sensorFrame(const input::DriverCommand& c) const {
@@ -109,6 +105,7 @@ DriverView Simulation::view() const {
   v.track = setup_.track.get();
   v.projector = projector_.get();
   v.distance_m = distance_m_;
+  v.step_s = setup_.step_s;
   return v;
 }
 

@@ -41,6 +41,7 @@ struct DriverView {
   const tracks::Track* track = nullptr;
   const tracks::TrackProjector* projector = nullptr;
   double distance_m = 0;
+  double step_s = 0.001;  // the simulation's fixed step [s]
 };
 
 class Simulation {

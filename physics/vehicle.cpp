@@ -451,12 +451,7 @@ std::string Vehicle::health() const {
     if (!std::isfinite(o)) return "physics blow-up: non-finite wheel speed";
   if (v.length() > 150) return "physics blow-up: chassis speed above 150 m/s";
   if (w.length() > 60) return "physics blow-up: chassis spin above 60 rad/s";
-  bool on_terrain = false;
-  for (const tracks::HeightTile& t : world_.track().tiles()) {
-    const double u = (p.x() - t.origin_x_m) / t.spacing_m, v2 = (p.y() - t.origin_y_m) / t.spacing_m;
-    on_terrain = on_terrain || (u >= 0 && v2 >= 0 && u <= t.nx - 1 && v2 <= t.ny - 1);
-  }
-  if (!on_terrain) return "drove off the edge of the terrain";
+  if (!world_.track().tileContaining(p.x(), p.y())) return "drove off the edge of the terrain";
   const double ground = world_.track().heightAt(p.x(), p.y());
   if (p.z() < ground - 0.3) return "car fell through the ground";
   return "";

@@ -10,11 +10,9 @@ void* TerrainRaycaster::castRay(const btVector3& from, const btVector3& to,
                                 btVehicleRaycasterResult& result) {
   last_ = TerrainHit{};
   // Only the tile under the ray start is tested: no broadphase, never the car's own chassis.
-  for (size_t k = 0; k < tiles_.size(); ++k) {
-    const tracks::HeightTile& t = track_.tiles()[k];
-    const double u = (from.x() - t.origin_x_m) / t.spacing_m;
-    const double v = (from.y() - t.origin_y_m) / t.spacing_m;
-    if (u < 0 || v < 0 || u > t.nx - 1 || v > t.ny - 1) continue;
+  if (const tracks::HeightTile* tile = track_.tileContaining(from.x(), from.y())) {
+    const tracks::HeightTile& t = *tile;
+    const size_t k = size_t(tile - track_.tiles().data());
     btCollisionWorld::ClosestRayResultCallback cb(from, to);
     btTransform ft, tt;
     ft.setIdentity();

@@ -38,6 +38,14 @@ double sampleHeight(const HeightTile& t, double x, double y) {
 }
 }  // namespace
 
+const HeightTile* Track::tileContaining(double x, double y) const {
+  for (const HeightTile& t : tiles_) {
+    const double u = (x - t.origin_x_m) / t.spacing_m, v = (y - t.origin_y_m) / t.spacing_m;
+    if (u >= 0 && v >= 0 && u <= t.nx - 1 && v <= t.ny - 1) return &t;
+  }
+  return nullptr;
+}
+
 double Track::heightAt(double x, double y) const {
   const HeightTile* t = tileFor(tiles_, x, y);
   return t ? sampleHeight(*t, x, y) : 0.0;

@@ -70,6 +70,8 @@ class Track {
   const std::string& description() const { return description_; }
   const std::vector<HeightTile>& tiles() const { return tiles_; }
 
+  // The tile whose samples cover (x, y), or nullptr outside the terrain.
+  const HeightTile* tileContaining(double x, double y) const;
   // Bilinear height of the ground at (x, y) [m]; outside every tile: the nearest edge sample.
   double heightAt(double x, double y) const;
   // Smooth unit normal from the height gradient (not the facet normal) [-].
