@@ -79,12 +79,32 @@ PathDriver::PathDriver(std::vector<PathPoint> path, bool closed, const PathDrive
   path_length_ = path_.empty() ? 0 : path_.back().s_m;
 }
 
+// Distance from sample a to the next sample b along the path: the arc-length difference, or the
+// chord where a closed path wraps from its last sample to its first.
+double PathDriver::gap(int a, int b) const {
+  const PathPoint &pa = path_[size_t(a)], &pb = path_[size_t(b)];
+  if (pb.s_m > pa.s_m) return pb.s_m - pa.s_m;
+  return std::hypot(pb.x_m - pa.x_m, pb.y_m - pa.y_m);
+}
+
 int PathDriver::nearest(double x, double y) {
   const int n = int(path_.size());
+  if (hint_ < 0) {  // first call: the whole path
+    double best_d = 1e18;
+    for (int i = 0; i < n; ++i) {
+      const double ex = path_[size_t(i)].x_m - x, ey = path_[size_t(i)].y_m - y;
+      if (ex * ex + ey * ey < best_d) {
+        best_d = ex * ex + ey * ey;
+        hint_ = i;
+      }
+    }
+    return hint_;
+  }
   int best = hint_;
   double best_d = 1e18;
-  // Local search around the last index (the car moves at most a few samples per tick).
-  for (int d = -40; d <= 200; ++d) {
+  // Local search around the last index: the car moves a fraction of a sample per tick, and the
+  // window still catches up after a short excursion (samples are 0.5-1 m apart).
+  for (int d = -8; d <= 32; ++d) {
     int i = hint_ + d;
     if (closed_)
       i = (i % n + n) % n;
@@ -122,7 +142,7 @@ input::DriverCommand PathDriver::command(const DriverView& view) {
       if (!closed_) break;
       k = 0;
     }
-    travelled += std::hypot(path_[size_t(k)].x_m - path_[size_t(j)].x_m, path_[size_t(k)].y_m - path_[size_t(j)].y_m);
+    travelled += gap(j, k);
     j = k;
     if (j == i) break;
   }
@@ -182,7 +202,7 @@ input::DriverCommand PathDriver::command(const DriverView& view) {
         if (!closed_) break;
         m = 0;
       }
-      ahead += std::hypot(path_[size_t(m)].x_m - path_[size_t(k)].x_m, path_[size_t(m)].y_m - path_[size_t(k)].y_m);
+      ahead += gap(k, m);
       k = m;
       target = std::min(target, path_[size_t(k)].speed_limit_mps);
     }

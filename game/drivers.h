@@ -93,7 +93,8 @@ class PathDriver : public Driver {
   bool closed_;
   PathDriverSettings s_;
   double wheelbase_m_, steering_ratio_, max_road_wheel_rad_;
-  int hint_ = 0;
+  double gap(int a, int b) const;  // [m]
+  int hint_ = -1;  // nearest sample at the last tick (-1: not yet searched)
   double steer_ = 0;
   double speed_integral_ = 0;
   double throttle_ = 0;  // last throttle command (rate-limited like a foot)

@@ -424,6 +424,7 @@ RunResult runOnce(const RunSettings& rs) {
   r.mode_hash = fileHash(mode_file);
 
   Simulation sim(plan.setup);
+  r.setup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const long long max_ticks = replay ? (long long)static_cast<ReplayDriver*>(replay.get())->size()
                                      : std::llround(plan.max_time_s / rs.step_s);
   bool timed_out = true;

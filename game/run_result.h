@@ -70,7 +70,8 @@ struct RunResult {
   RunMetrics metrics;
   nlohmann::json results = nlohmann::json::object();  // manoeuvre-specific (stopping_distance_m, …)
   std::string failure;           // why the run did not complete ("" if it did)
-  double wall_s = 0;             // wall-clock time of the run
+  double wall_s = 0;             // wall-clock time of the run, set-up included [s]
+  double setup_s = 0;            // of which loading and building the track, car and world [s]
   double simulated_s = 0;
   std::string car_hash, mode_hash;  // FNV-1a of the car and mode files
   uint64_t state_hash = 0;       // final physics state hash

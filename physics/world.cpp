@@ -6,13 +6,62 @@
 
 namespace physics {
 
+TileRayHit rayTestTile(const tracks::HeightTile& t, const btVector3& from, const btVector3& to, int max_cells) {
+  TileRayHit out;
+  const double h = t.spacing_m;
+  const double u0 = (from.x() - t.origin_x_m) / h, v0 = (from.y() - t.origin_y_m) / h;
+  const double u1 = (to.x() - t.origin_x_m) / h, v1 = (to.y() - t.origin_y_m) / h;
+  const int i_lo = std::max(0, int(std::floor(std::min(u0, u1)))), i_hi = std::min(t.nx - 2, int(std::floor(std::max(u0, u1))));
+  const int j_lo = std::max(0, int(std::floor(std::min(v0, v1)))), j_hi = std::min(t.ny - 2, int(std::floor(std::max(v0, v1))));
+  if (i_hi < i_lo || j_hi < j_lo) return out;  // off the tile
+  if ((i_hi - i_lo + 1) * (j_hi - j_lo + 1) > max_cells) {
+    out.handled = false;
+    return out;
+  }
+  const double du = u1 - u0, dv = v1 - v0, dz = to.z() - from.z();
+  auto height = [&](int i, int j) { return double(t.height_m[size_t(j) * t.nx + i]); };
+  for (int j = j_lo; j <= j_hi; ++j)
+    for (int i = i_lo; i <= i_hi; ++i) {
+      const double z00 = height(i, j), z10 = height(i + 1, j), z01 = height(i, j + 1), z11 = height(i + 1, j + 1);
+      // Local cell coordinates a = u − i, b = v − j in [0, 1]. The diagonal from (i+1, j) to
+      // (i, j+1), a + b = 1, splits the cell: below it the plane through z00, z10, z01, above it
+      // the plane through z10, z11, z01 (Bullet's default triangulation, checked by a test).
+      const double a0 = u0 - i, b0 = v0 - j;
+      for (int half = 0; half < 2; ++half) {
+        // Plane z = c + ga·a + gb·b.
+        const double ga = half == 0 ? z10 - z00 : z11 - z01;
+        const double gb = half == 0 ? z01 - z00 : z11 - z10;
+        const double c = half == 0 ? z00 : z11 - ga - gb;
+        // Gap between the segment and the plane, linear in the fraction f: g(f) = g0 + f·(g1 − g0).
+        const double g0 = from.z() - (c + ga * a0 + gb * b0);
+        const double g1 = g0 + dz - (ga * du + gb * dv);
+        if (g0 < 0 || g1 > 0 || g0 == g1) continue;  // starts below, or never reaches the plane
+        const double f = g0 / (g0 - g1);
+        if (f >= out.fraction) continue;
+        const double a = a0 + f * du, b = b0 + f * dv;
+        constexpr double eps = 1e-12;
+        if (a < -eps || a > 1 + eps || b < -eps || b > 1 + eps) continue;
+        if (half == 0 ? a + b > 1 + eps : a + b < 1 - eps) continue;  // on the other triangle
+        out.hit = true;
+        out.fraction = f;
+      }
+    }
+  if (out.hit) out.point = from + (to - from) * out.fraction;
+  return out;
+}
+
 void* TerrainRaycaster::castRay(const btVector3& from, const btVector3& to,
                                 btVehicleRaycasterResult& result) {
   last_ = TerrainHit{};
   // Only the tile under the ray start is tested: no broadphase, never the car's own chassis.
-  if (const tracks::HeightTile* tile = track_.tileContaining(from.x(), from.y())) {
-    const tracks::HeightTile& t = *tile;
-    const size_t k = size_t(tile - track_.tiles().data());
+  const tracks::HeightTile* tile = track_.tileContaining(from.x(), from.y());
+  if (!tile) return nullptr;
+  const tracks::HeightTile& t = *tile;
+  const size_t k = size_t(tile - track_.tiles().data());
+  // The wheel's ray is short and near vertical: a direct test of the few cells under it costs
+  // a tenth of Bullet's generic ray test (which stays as the fallback for long rays).
+  TileRayHit hit = rayTestTile(t, from, to);
+  if (!hit.handled) {
     btCollisionWorld::ClosestRayResultCallback cb(from, to);
     btTransform ft, tt;
     ft.setIdentity();
@@ -21,27 +70,29 @@ void* TerrainRaycaster::castRay(const btVector3& from, const btVector3& to,
     tt.setOrigin(to);
     btCollisionWorld::rayTestSingle(ft, tt, tiles_[k], tiles_[k]->getCollisionShape(),
                                     tiles_[k]->getWorldTransform(), cb);
-    if (!cb.hasHit()) return nullptr;
-    const btVector3& p = cb.m_hitPointWorld;
-    const auto n = track_.normalAt(p.x(), p.y());
-    result.m_hitPointInWorld = p;
-    result.m_hitNormalInWorld = btVector3(n[0], n[1], n[2]);
-    result.m_distFraction = cb.m_closestHitFraction;
-    last_.hit = true;
-    last_.x_m = p.x();
-    last_.y_m = p.y();
-    last_.z_m = p.z();
-    last_.normal[0] = n[0];
-    last_.normal[1] = n[1];
-    last_.normal[2] = n[2];
-    last_.surface = track_.surfaceAt(p.x(), p.y());
-    last_.mu = track_.surfaceInfo(last_.surface).mu;
-    last_.tile = int(k);
-    last_.cell_i = int(std::floor((p.x() - t.origin_x_m) / t.spacing_m));
-    last_.cell_j = int(std::floor((p.y() - t.origin_y_m) / t.spacing_m));
-    return tiles_[k];
+    hit.hit = cb.hasHit();
+    hit.fraction = cb.m_closestHitFraction;
+    hit.point = cb.m_hitPointWorld;
   }
-  return nullptr;
+  if (!hit.hit) return nullptr;
+  const btVector3& p = hit.point;
+  const auto n = track_.normalAt(p.x(), p.y());
+  result.m_hitPointInWorld = p;
+  result.m_hitNormalInWorld = btVector3(n[0], n[1], n[2]);
+  result.m_distFraction = hit.fraction;
+  last_.hit = true;
+  last_.x_m = p.x();
+  last_.y_m = p.y();
+  last_.z_m = p.z();
+  last_.normal[0] = n[0];
+  last_.normal[1] = n[1];
+  last_.normal[2] = n[2];
+  last_.surface = track_.surfaceAt(p.x(), p.y());
+  last_.mu = track_.surfaceInfo(last_.surface).mu;
+  last_.tile = int(k);
+  last_.cell_i = int(std::floor((p.x() - t.origin_x_m) / t.spacing_m));
+  last_.cell_j = int(std::floor((p.y() - t.origin_y_m) / t.spacing_m));
+  return tiles_[k];
 }
 
 World::World(const tracks::Track& track, const WorldSettings& settings)
@@ -59,6 +110,8 @@ World::World(const tracks::Track& track, const WorldSettings& settings)
   // few centimetres of penetration into metres per second and a touched cone would take off.
   dynamics_->getSolverInfo().m_splitImpulse = 1;
   dynamics_->getSolverInfo().m_splitImpulsePenetrationThreshold = 0;
+  // Static terrain never moves: only moving bodies need their bounding boxes refreshed.
+  dynamics_->setForceUpdateAllAabbs(false);
 
   // Terrain: one static object per tile. Bullet centres the shape between its min and max
   // height and on the grid's middle, and keeps a pointer to the heights (no copy).
@@ -80,8 +133,10 @@ World::World(const tracks::Track& track, const WorldSettings& settings)
     // Static terrain counts as asleep, so sleeping cones resting on it cost nothing per step
     // (Bullet skips pairs of two inactive objects; the chassis keeps its pairs alive).
     obj->setActivationState(ISLAND_SLEEPING);
-    // Terrain answers everyone: our chassis and cones, and the stock raycaster's default-filter rays.
-    dynamics_->addRigidBody(obj.get(), kGroupTerrain, btBroadphaseProxy::AllFilter);
+    // Terrain answers everyone but terrain: our chassis and cones, and the stock raycaster's
+    // default-filter rays. Neighbouring tiles overlap on their shared edge; without the
+    // exclusion each such pair would be visited by the dispatcher every step.
+    dynamics_->addRigidBody(obj.get(), kGroupTerrain, btBroadphaseProxy::AllFilter & ~kGroupTerrain);
     terrain_objects_.push_back(obj.get());
     terrain_shapes_.push_back(std::move(shape));
     terrain_owned_.push_back(std::move(obj));

@@ -40,6 +40,20 @@ struct TerrainHit {
   int cell_i = -1, cell_j = -1;         // heightfield cell (column, row) in that tile
 };
 
+// First crossing of the segment from → to with a tile's triangulated surface, triangulated as
+// btHeightfieldTerrainShape does (each cell split along its (i, j)–(i+1, j+1) diagonal).
+// `fraction` in [0, 1] along the segment. Segments whose ground projection spans more than
+// `max_cells` cells are not handled (returns false with `handled` false) so the caller can
+// fall back to Bullet's own ray test.
+struct TileRayHit {
+  bool handled = true;
+  bool hit = false;
+  double fraction = 1;
+  btVector3 point{0, 0, 0};
+};
+TileRayHit rayTestTile(const tracks::HeightTile& tile, const btVector3& from, const btVector3& to,
+                       int max_cells = 64);
+
 class TerrainRaycaster : public btVehicleRaycaster {
  public:
   TerrainRaycaster(const tracks::Track& track, std::vector<btCollisionObject*> tiles)

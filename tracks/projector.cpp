@@ -78,7 +78,7 @@ Projection TrackProjector::project(double x, double y, int hint) const {
   if (hint >= 0) {
     // Local window around the hint; accept it if the minimum lies inside the window (a true
     // local minimum), otherwise fall back to the global search.
-    constexpr int kWindow = 24;
+    constexpr int kWindow = 8;  // the hint is last tick's segment: the car has moved a fraction of one
     for (int d = -kWindow; d <= kWindow; ++d) {
       int k = hint + d;
       if (closed_)

@@ -6,9 +6,29 @@
 namespace tracks {
 
 namespace {
+bool covers(const HeightTile& t, double x, double y) {
+  const double u = (x - t.origin_x_m) / t.spacing_m, v = (y - t.origin_y_m) / t.spacing_m;
+  return u >= 0 && v >= 0 && u <= t.nx - 1 && v <= t.ny - 1;
+}
+
+// The tile of a row-major grid of `columns` tiles (equal strides, the last row and column may
+// be shorter) that covers (x, y), found by index; nullptr if none does or there is no grid.
+const HeightTile* gridTile(const std::vector<HeightTile>& tiles, int columns, double x, double y) {
+  if (columns <= 0 || tiles.empty()) return nullptr;
+  const HeightTile& first = tiles.front();
+  const int rows = int(tiles.size()) / columns;
+  const double stride_x = std::max(1, first.nx - 1) * first.spacing_m;
+  const double stride_y = std::max(1, first.ny - 1) * first.spacing_m;
+  const int c = std::clamp(int(std::floor((x - first.origin_x_m) / stride_x)), 0, columns - 1);
+  const int r = std::clamp(int(std::floor((y - first.origin_y_m) / stride_y)), 0, rows - 1);
+  const HeightTile& t = tiles[size_t(r) * columns + c];
+  return covers(t, x, y) ? &t : nullptr;
+}
+
 // The tile containing (x, y); outside every tile, the nearest one (so heightAt clamps to the
 // nearest edge sample of the whole grid).
-const HeightTile* tileFor(const std::vector<HeightTile>& tiles, double x, double y) {
+const HeightTile* tileFor(const std::vector<HeightTile>& tiles, int columns, double x, double y) {
+  if (const HeightTile* t = gridTile(tiles, columns, x, y)) return t;
   const HeightTile* best = nullptr;
   double best_d2 = 0;
   for (const HeightTile& t : tiles) {
@@ -39,24 +59,27 @@ double sampleHeight(const HeightTile& t, double x, double y) {
 }  // namespace
 
 const HeightTile* Track::tileContaining(double x, double y) const {
-  for (const HeightTile& t : tiles_) {
-    const double u = (x - t.origin_x_m) / t.spacing_m, v = (y - t.origin_y_m) / t.spacing_m;
-    if (u >= 0 && v >= 0 && u <= t.nx - 1 && v <= t.ny - 1) return &t;
-  }
+  if (const HeightTile* t = gridTile(tiles_, tile_columns_, x, y)) return t;
+  for (const HeightTile& t : tiles_)
+    if (covers(t, x, y)) return &t;
   return nullptr;
 }
 
 double Track::heightAt(double x, double y) const {
-  const HeightTile* t = tileFor(tiles_, x, y);
+  const HeightTile* t = tileFor(tiles_, tile_columns_, x, y);
   return t ? sampleHeight(*t, x, y) : 0.0;
 }
 
 std::array<double, 3> Track::normalAt(double x, double y) const {
-  const HeightTile* t = tileFor(tiles_, x, y);
+  const HeightTile* t = tileFor(tiles_, tile_columns_, x, y);
   if (!t) return {0, 0, 1};
   const double d = t->spacing_m;
-  const double dhdx = (heightAt(x + d, y) - heightAt(x - d, y)) / (2 * d);
-  const double dhdy = (heightAt(x, y + d) - heightAt(x, y - d)) / (2 * d);
+  // Central differences one sample apart; inside the tile (the usual case) without looking the
+  // tile up again for each of the four heights.
+  const bool inside = covers(*t, x - d, y - d) && covers(*t, x + d, y + d);
+  auto h = [&](double px, double py) { return inside ? sampleHeight(*t, px, py) : heightAt(px, py); };
+  const double dhdx = (h(x + d, y) - h(x - d, y)) / (2 * d);
+  const double dhdy = (h(x, y + d) - h(x, y - d)) / (2 * d);
   const double n = std::sqrt(dhdx * dhdx + dhdy * dhdy + 1);
   return {-dhdx / n, -dhdy / n, 1 / n};
 }
@@ -104,6 +127,7 @@ Track Track::flat(double size_m, double mu, double spacing_m) {
   tile.origin_x_m = tile.origin_y_m = -0.5 * (tile.nx - 1) * spacing_m;
   tile.height_m.assign(size_t(tile.nx) * tile.ny, 0.0f);
   t.tiles_.push_back(tile);
+  t.tile_columns_ = 1;
   t.surface_cell_m_ = spacing_m;
   t.surface_origin_x_m_ = t.surface_origin_y_m_ = tile.origin_x_m;
   t.surface_nx_ = t.surface_ny_ = tile.nx - 1;

@@ -109,6 +109,7 @@ class Track {
   std::string name_;
   std::string description_;
   std::vector<HeightTile> tiles_;
+  int tile_columns_ = 0;  // tiles_ form a row-major grid this many tiles wide (0: no grid, search)
   double surface_cell_m_ = 0.5;  // surface-map cell size [m]
   double surface_origin_x_m_ = 0, surface_origin_y_m_ = 0;
   int surface_nx_ = 0, surface_ny_ = 0;

@@ -408,6 +408,7 @@ Track buildTrack(const TrackSpec& spec) {
     } while (s < n - 1);
     return out;
   };
+  track.tile_columns_ = int(starts(nx).size());
   for (auto [sj, cj] : starts(ny))
     for (auto [si, ci] : starts(nx)) {
       HeightTile tile;

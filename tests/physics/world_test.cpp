@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <random>
+
 #include "tracks/track_loader.h"
 
 // Issue 3: "A ray hit returns the surface of the cell under it, including on the split-μ
@@ -34,4 +36,43 @@ TEST(World, UntouchedConesStayStanding) {
   for (int n = 0; n < 2000; ++n) world.step();
   EXPECT_EQ(world.conesHit(), 0);
   EXPECT_EQ(world.conePositions().size(), track.cones().size());
+}
+
+// The direct wheel-ray test must find the same surface as Bullet's heightfield ray test (the
+// triangles the chassis and cones collide with): same fraction to 1e-8 (rounding; a wrong diagonal differs by 1e-5) over random short,
+// slightly tilted rays on the bumpy race-track terrain (1 cm roughness), hits and misses alike.
+TEST(World, DirectRayTestMatchesBulletsHeightfieldRayTest) {
+  const tracks::Track track = tracks::loadTrack("race");
+  physics::World world(track);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> unit(0, 1), tilt(-0.15, 0.15), drop(0.2, 1.5);
+  int compared = 0, hits = 0;
+  for (int n = 0; n < 4000; ++n) {
+    const size_t k = size_t(n) % track.tiles().size();
+    const tracks::HeightTile& t = track.tiles()[k];
+    const double x = t.origin_x_m + (t.nx - 1) * t.spacing_m * unit(rng);
+    const double y = t.origin_y_m + (t.ny - 1) * t.spacing_m * unit(rng);
+    const double z = track.heightAt(x, y) + 0.6 * (unit(rng) - 0.2);  // mostly above the ground
+    const btVector3 from(x, y, z), to(x + tilt(rng), y + tilt(rng), z - drop(rng));
+    const physics::TileRayHit direct = physics::rayTestTile(t, from, to);
+    ASSERT_TRUE(direct.handled);
+    btCollisionWorld::ClosestRayResultCallback cb(from, to);
+    btTransform ft, tt;
+    ft.setIdentity();
+    tt.setIdentity();
+    ft.setOrigin(from);
+    tt.setOrigin(to);
+    btCollisionObject* obj = world.terrainObjects()[k];
+    btCollisionWorld::rayTestSingle(ft, tt, obj, obj->getCollisionShape(), obj->getWorldTransform(), cb);
+    // Rays that start below the surface: Bullet reports the back face, the wheel test does not
+    // (a wheel whose ray starts underground is lost either way); skip those.
+    if (from.z() < track.heightAt(x, y) + 0.01) continue;
+    ++compared;
+    ASSERT_EQ(direct.hit, cb.hasHit()) << "ray " << n;
+    if (!direct.hit) continue;
+    ++hits;
+    EXPECT_NEAR(direct.fraction, cb.m_closestHitFraction, 1e-8) << "ray " << n;  // ~10 nm: rounding
+  }
+  EXPECT_GT(compared, 2500);
+  EXPECT_GT(hits, 2000);
 }
