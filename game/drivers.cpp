@@ -17,7 +17,10 @@ constexpr double kG = 9.81;
 }  // namespace
 
 std::vector<PathPoint> PathDriver::fromTrack(const tracks::Track& track) {
-  const auto& line = track.racingLine().empty() ? track.centreLine() : track.racingLine();
+  return fromLine(track.racingLine().empty() ? track.centreLine() : track.racingLine());
+}
+
+std::vector<PathPoint> PathDriver::fromLine(const std::vector<tracks::LinePoint>& line) {
   std::vector<PathPoint> p;
   p.reserve(line.size());
   for (const auto& l : line) p.push_back(PathPoint{l.x_m, l.y_m, l.s_m, l.curvature_1pm, 1e9});

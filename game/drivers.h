@@ -35,7 +35,7 @@ struct PathDriverSettings {
   double lateral_grip_share = 0.85;  // share of μ g the driver uses in corners at aggressiveness 1 [-]
   double braking_share = 0.70;       // share of μ g used for braking into corners [-]
   double traction_share = 0.45;      // acceleration the speed plan assumes, share of μ g [-]
-  double preview_time_s = 1.0;       // look-ahead time of the steering [s]
+  double preview_time_s = 0.4;       // look-ahead time of the steering [s]
   double min_preview_m = 8.0;        // [m]
   double steer_rate_limit_degps = 800;  // fastest a person turns the wheel [deg/s]
   double reaction_delay_s = 0.08;    // delay between seeing and steering [s]
@@ -82,6 +82,7 @@ class PathDriver : public Driver {
 
   // Builds a path from a track's centre line (or racing line if it has one).
   static std::vector<PathPoint> fromTrack(const tracks::Track& track);
+  static std::vector<PathPoint> fromLine(const std::vector<tracks::LinePoint>& line);
   // Speed limits along a path: v = sqrt(a_lat / |κ|), then backward (braking) and forward
   // (traction) passes.
   static void planSpeed(std::vector<PathPoint>& path, bool closed, double a_lat_mps2, double a_brake_mps2,

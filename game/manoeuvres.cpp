@@ -17,6 +17,7 @@
 #include "game/output.h"
 #include "game/simulation.h"
 #include "physics/car_settings.h"
+#include "tracks/line_optimiser.h"
 #include "tracks/track_loader.h"
 
 namespace game {
@@ -41,6 +42,24 @@ std::shared_ptr<const tracks::Track> cachedTrack(const std::string& name, double
   return t;
 }
 
+// The minimum-curvature racing line of a closed track for a car that keeps `keep_in_m` of its
+// centre from the road edges; a track file's own racing line wins. Cached like the tracks.
+std::shared_ptr<const std::vector<tracks::LinePoint>> cachedRacingLine(const std::shared_ptr<const tracks::Track>& track,
+                                                                       double keep_in_m) {
+  static std::mutex m;
+  static std::map<std::pair<const tracks::Track*, double>, std::shared_ptr<const std::vector<tracks::LinePoint>>> cache;
+  std::lock_guard<std::mutex> lock(m);
+  const auto key = std::make_pair(track.get(), keep_in_m);
+  auto it = cache.find(key);
+  if (it != cache.end()) return it->second;
+  auto line = std::make_shared<std::vector<tracks::LinePoint>>(
+      !track->racingLine().empty() ? track->racingLine()
+      : track->isClosed()          ? tracks::computeRacingLine(*track, keep_in_m)
+                                   : track->centreLine());
+  cache[key] = line;
+  return line;
+}
+
 // A straight path along +x at lateral offset y(x).
 std::vector<PathPoint> straightPath(double x0, double x1, const std::function<double(double)>& y, double ds = 0.5) {
   std::vector<PathPoint> p;
@@ -59,16 +78,40 @@ std::vector<PathPoint> straightPath(double x0, double x1, const std::function<do
   return p;
 }
 
-// Smooth step from 0 to 1 over [a, b] (cosine), for lane transitions.
-double blend(double x, double a, double b) {
-  if (x <= a) return 0;
-  if (x >= b) return 1;
-  return 0.5 - 0.5 * std::cos(kPi * (x - a) / (b - a));
-}
+// Cone courses: lateral margin kept between the body and a lane limit or a cone [m], and how far
+// before and after a lane's (or cone's) x range the centre must already keep it [m] (the body
+// reaches about half its length ahead of and behind its centre; the yaw of the body adds a little).
+constexpr double kLaneMargin_m = 0.10;
+constexpr double kLaneOverhang_m = 1.0;
+constexpr double kConePreview_s = 0.35;
+// Race: distance kept between the body and the road edge on the racing line [m].
+constexpr double kRacingLineMargin_m = 1.0;
+constexpr double kConeMinPreview_m = 3.0;
 
 struct Lane {
-  double x0 = 0, x1 = 0, y = 0;
+  double x0 = 0, x1 = 0, y = 0;  // first and last cone, centre line [m]
+  double half_width_m = 0;       // centre to the lane limit (the cones' inner edges) [m]
 };
+
+// Minimum-curvature path along +x from x0 to x1 (0.5 m samples) whose centre stays inside
+// [bounds(x)[0], bounds(x)[1]] in y: the smoothest line a cone course allows, which is what a
+// driver aims for (the lateral acceleration a path asks for at speed v is v²κ).
+std::vector<PathPoint> corridorPath(double x0, double x1, const std::function<std::array<double, 2>(double)>& bounds) {
+  std::vector<tracks::LinePoint> reference;
+  std::vector<double> lo, hi;
+  for (double x = x0; x <= x1 + 1e-9; x += 0.5) {
+    tracks::LinePoint p;
+    p.x_m = x;
+    p.s_m = x - x0;
+    reference.push_back(p);
+    const auto b = bounds(x);
+    lo.push_back(b[0]);
+    hi.push_back(b[1]);
+  }
+  tracks::LineOptimiserSettings ls;
+  ls.spacing_m = 0.5;
+  return PathDriver::fromLine(tracks::minimumCurvatureLine(reference, false, lo, hi, ls));
+}
 
 // The ISO 3888-2 lanes from the cones: centre between the two cone lines of each gate label.
 std::vector<Lane> lanesFromCones(const tracks::Track& t) {
@@ -94,6 +137,7 @@ std::vector<Lane> lanesFromCones(const tracks::Track& t) {
       yhi = std::max(yhi, c->y_m);
     }
     l.y = 0.5 * (ylo + yhi);
+    l.half_width_m = std::max(0.0, 0.5 * (yhi - ylo) - cones.front()->base_radius_m);
     lanes.push_back(l);
   }
   std::sort(lanes.begin(), lanes.end(), [](const Lane& a, const Lane& b) { return a.x0 < b.x0; });
@@ -295,35 +339,57 @@ Plan planManoeuvre(const Context& c) {
       if (lanes.size() < 3) throw std::invalid_argument("lane-change needs a track with entry, side and exit lane cones");
       course_start = lanes.front().x0;
       course_end = lanes.back().x1;
-      path = straightPath(0, 500, [lanes](double x) {
-        // Hold each lane's centre, cosine transitions between lanes (what a driver aims for).
-        double y = lanes[0].y;
-        for (size_t i = 1; i < lanes.size(); ++i)
-          y += (lanes[i].y - lanes[i - 1].y) * blend(x, lanes[i - 1].x1 + (-2.0), lanes[i].x0 + (1.0));
-        return y;
+      // The car's centre keeps the body (half its width, and a margin for the yaw of the body
+      // in the lane) inside each lane from a little before its first cone to a little after
+      // its last; between lanes it may use the space between the two lanes' limits.
+      const double keep_in = 0.5 * c.car.width_m + kLaneMargin_m;
+      path = corridorPath(0, 500, [lanes, keep_in](double x) -> std::array<double, 2> {
+        auto limits = [&](const Lane& l) {
+          const double play = std::max(0.0, l.half_width_m - keep_in);
+          return std::array<double, 2>{l.y - play, l.y + play};
+        };
+        if (x <= lanes.front().x1 + kLaneOverhang_m) return limits(lanes.front());
+        if (x >= lanes.back().x0 - kLaneOverhang_m) return limits(lanes.back());
+        for (size_t i = 0; i < lanes.size(); ++i) {
+          if (x >= lanes[i].x0 - kLaneOverhang_m && x <= lanes[i].x1 + kLaneOverhang_m) return limits(lanes[i]);
+          if (i + 1 < lanes.size() && x > lanes[i].x1 && x < lanes[i + 1].x0) {
+            const auto a = limits(lanes[i]), b = limits(lanes[i + 1]);
+            return {std::min(a[0], b[0]), std::max(a[1], b[1])};
+          }
+        }
+        return limits(lanes.back());
       });
     } else {
-      std::vector<double> xs;
-      for (const auto& cone : c.track->cones()) xs.push_back(cone.x_m);
-      std::sort(xs.begin(), xs.end());
-      if (xs.size() < 2) throw std::invalid_argument("slalom needs a track with a row of cones");
-      course_start = xs.front();
-      course_end = xs.back();
-      const double pitch = xs[1] - xs[0], amp = 1.6;
-      const double x0 = xs.front();
-      path = straightPath(0, 500, [=](double x) {
-        // Weave: pass the first cone on the left, the next on the right, …
-        if (x < x0 - pitch) return amp * blend(x, x0 - 2 * pitch, x0 - pitch) * 0.0;
-        if (x > course_end + pitch) return 0.0;
-        const double w = blend(x, x0 - pitch, x0 - 0.5 * pitch) * (1 - blend(x, course_end + 0.5 * pitch, course_end + pitch));
-        return w * amp * std::cos(kPi * (x - x0) / pitch);
+      std::vector<const tracks::Cone*> row;
+      for (const auto& cone : c.track->cones()) row.push_back(&cone);
+      std::sort(row.begin(), row.end(), [](const auto* a, const auto* b) { return a->x_m < b->x_m; });
+      if (row.size() < 2) throw std::invalid_argument("slalom needs a track with a row of cones");
+      course_start = row.front()->x_m;
+      course_end = row.back()->x_m;
+      const double pitch = row[1]->x_m - row[0]->x_m;
+      // Weave: the first cone on the left, the next on the right, … The centre keeps the body
+      // clear of each cone while alongside it, holds the cones' line before the course and
+      // after it, and may swing up to a pitch to either side in between.
+      const double clear = 0.5 * c.car.width_m + kLaneMargin_m;
+      path = corridorPath(0, 500, [row, pitch, clear](double x) -> std::array<double, 2> {
+        const double run_in = row.front()->x_m - 1.5 * pitch, run_out = row.back()->x_m + 1.5 * pitch;
+        if (x <= run_in || x >= run_out) return {row.front()->y_m - 0.2, row.front()->y_m + 0.2};
+        for (size_t i = 0; i < row.size(); ++i) {
+          const tracks::Cone& cone = *row[i];
+          if (std::abs(x - cone.x_m) <= kLaneOverhang_m) {
+            const double edge = cone.base_radius_m + clear;
+            return i % 2 == 0 ? std::array<double, 2>{cone.y_m + edge, cone.y_m + pitch}
+                              : std::array<double, 2>{cone.y_m - pitch, cone.y_m - edge};
+          }
+        }
+        return {row.front()->y_m - pitch, row.front()->y_m + pitch};
       });
     }
     PathDriverSettings d = driverSettings(c);
     d.fixed_speed_mps = entry_kmh / 3.6;
     d.gear = 3;
-    d.preview_time_s = 0.6 / std::max(0.3, rs.aggressiveness);
-    d.min_preview_m = 5.0;
+    d.preview_time_s = kConePreview_s / std::max(0.3, rs.aggressiveness);
+    d.min_preview_m = kConeMinPreview_m;
     d.steer_rate_limit_degps = 800 * rs.aggressiveness;
     d.throttle_off_after = lane;  // ISO 3888-2: throttle released at the entry gate
     d.throttle_off_s_m = course_start;
@@ -351,7 +417,9 @@ Plan planManoeuvre(const Context& c) {
     p.setup.initial_speed_mps = 60 / 3.6;
     p.setup.initial_gear = 2;
     PathDriverSettings d = driverSettings(c);
-    p.driver = pathDriver(c, PathDriver::fromTrack(*c.track), true, d);
+    // The racing line keeps the car's centre half its width plus a margin from the road edges.
+    const auto line = cachedRacingLine(c.track, 0.5 * c.car.width_m + kRacingLineMargin_m);
+    p.driver = pathDriver(c, PathDriver::fromLine(*line), true, d);
     const int laps = std::max(1, rs.laps);
     p.max_time_s = 200.0 * laps + 30;
     p.done = [laps](Simulation& s) { return int(s.lapTimer().laps().size()) >= laps; };

@@ -136,25 +136,42 @@ TEST(Manoeuvres, UnknownManoeuvreOrModeIsAnError) {
   EXPECT_ANY_THROW(game::runManoeuvre(s));
 }
 
-// ISO 3888-2 on μ 0.4 (thesis table 2.4's direction): at 75 km/h the car without stability
-// control spins, while race-low keeps it (body slip within its 25° limit). At 45 km/h, well
-// within μ g for the 3.5 m offset, every mode passes with all cones standing.
-TEST(Manoeuvres, LaneChangeRaceModeStaysStableWhereOffSpins) {
+// Issue 5, ISO 3888-2 at a speed the course allows: on snow (μ 0.4) the smoothest path through
+// the lanes needs about 0.4 g at 40 km/h, and the driver clears every cone.
+TEST(Manoeuvres, LaneChangeAtAFeasibleSpeedPassesWithAllConesStanding) {
   game::RunSettings s;
   s.manoeuvre = "lane-change";
-  s.telemetry_hz = 0;
-  s.speed_kmh = 75;
-  s.mode = "off-low";
-  const game::RunResult off = game::runManoeuvre(s);
   s.mode = "race-low";
-  const game::RunResult race = game::runManoeuvre(s);
-  EXPECT_TRUE(off.spun);
-  EXPECT_FALSE(race.spun);
-  EXPECT_LT(std::max(race.metrics.body_slip_max_deg, -race.metrics.body_slip_min_deg), 25.0);
-  s.speed_kmh = 45;
-  const game::RunResult slow = game::runManoeuvre(s);
-  EXPECT_EQ(slow.cones_hit, 0);
-  EXPECT_TRUE(slow.results["pass"].get<bool>());
+  s.speed_kmh = 40;
+  s.telemetry_hz = 0;
+  const game::RunResult r = game::runManoeuvre(s);
+  EXPECT_EQ(r.cones_hit, 0);
+  EXPECT_FALSE(r.spun);
+  EXPECT_TRUE(r.results["pass"].get<bool>());
+  // The cones ask for the grip the snow has: the peak lateral acceleration is near μ g.
+  EXPECT_GT(std::max(r.metrics.lat_accel_max_mps2, -r.metrics.lat_accel_min_mps2), 0.7 * 0.4 * kG);
+}
+
+// Issue 5 (thesis table 2.5, direction): past the slalom's limit on dry asphalt (66-70 km/h
+// against about 52 km/h clean) the driver asks more than the tyres give. Without ESP the tail
+// comes round and the car spins in most of these runs; race mode brakes the outer front wheel
+// against the over-rotation and the car does not spin in any. (Cones fall in both: no ESP makes
+// grip. Near the limit single runs are sensitive, hence three speeds.)
+TEST(Manoeuvres, SlalomPastTheLimitRaceModeKeepsTheCarFromSpinningWhereOffSpins) {
+  game::RunSettings s;
+  s.manoeuvre = "slalom";
+  s.mu = 1.0;
+  s.telemetry_hz = 0;
+  int off_spins = 0, race_spins = 0;
+  for (double v : {66.0, 68.0, 70.0}) {
+    s.speed_kmh = v;
+    s.mode = "off";
+    off_spins += game::runManoeuvre(s).spun;
+    s.mode = "race";
+    race_spins += game::runManoeuvre(s).spun;
+  }
+  EXPECT_GE(off_spins, 2);
+  EXPECT_EQ(race_spins, 0);
 }
 
 // Slalom, 15 m pitch on μ 0.4: at 30 km/h the weave needs about 0.75 μ g, so all five cones
@@ -169,4 +186,47 @@ TEST(Manoeuvres, SlalomAtAFeasibleSpeedPassesAllCones) {
   EXPECT_EQ(r.cones_hit, 0);
   EXPECT_EQ(r.results["cones_passed"].get<int>(), 5);
   EXPECT_FALSE(r.spun);
+}
+
+// Issue 5: `skidpad` in race mode (thesis table 2.3): one lap of the circle on snow as fast as
+// the driver can, then a stop. The car does not spin and its body slip stays inside the limit
+// the mode tolerates before its β control acts.
+TEST(Manoeuvres, SkidpadInRaceModeDoesNotSpinAndKeepsBodySlipInsideTheModesLimit) {
+  const game::RunResult r = run("skidpad", "race-low");
+  const esp::ModeSettings mode = esp::loadMode("race-low");
+  EXPECT_TRUE(r.completed) << r.failure;
+  EXPECT_TRUE(r.results.value("lap_completed", false));
+  EXPECT_FALSE(r.spun);
+  const double beta_deg = std::max(r.metrics.body_slip_max_deg, -r.metrics.body_slip_min_deg);
+  EXPECT_LT(beta_deg, mode.esp.beta_limit_rad * 180 / M_PI);
+  // It really cornered: about μ g on the circle (0.4 g on snow; more than half of it at least).
+  EXPECT_GT(std::max(r.metrics.lat_accel_max_mps2, -r.metrics.lat_accel_min_mps2), 0.5 * 0.4 * kG);
+}
+
+// Issue 5 (thesis table 2.6): laps of the race track on the optimised racing line. A careful
+// driver (0.95) never needs the ESP, so race mode costs him under 0.5 % lap time against off;
+// a driver pushing too hard (1.05, 1.08) loses time to slides, and race mode's lap beats
+// abs-tcs's (same ABS and TCS, no yaw control).
+TEST(Manoeuvres, RaceModeCostsACarefulDriverNothingAndSavesAnAggressiveOneTime) {
+  game::RunSettings s;
+  s.manoeuvre = "race";
+  s.telemetry_hz = 0;
+  auto lap = [&](const std::string& mode, double aggressiveness) {
+    s.mode = mode;
+    s.aggressiveness = aggressiveness;
+    const game::RunResult r = game::runManoeuvre(s);
+    EXPECT_TRUE(r.completed) << mode << " " << aggressiveness << ": " << r.failure;
+    EXPECT_EQ(r.laps_s.size(), 1u);
+    return r;
+  };
+  const game::RunResult careful_race = lap("race", 0.95), careful_off = lap("off", 0.95);
+  const double t_race = careful_race.results["lap_time_s"].get<double>();
+  const double t_off = careful_off.results["lap_time_s"].get<double>();
+  EXPECT_LT(t_race, 1.005 * t_off);
+  EXPECT_FALSE(careful_race.results["cut"].get<bool>());  // on the road all the way
+  for (double a : {1.05, 1.08}) {
+    const double race = lap("race", a).results["lap_time_s"].get<double>();
+    const double abs_tcs = lap("abs-tcs", a).results["lap_time_s"].get<double>();
+    EXPECT_LT(race, abs_tcs) << "aggressiveness " << a;
+  }
 }
