@@ -78,17 +78,22 @@ std::vector<PathPoint> straightPath(double x0, double x1, const std::function<do
   return p;
 }
 
-// Cone courses: lateral margin kept between the body and a lane limit or a cone [m], and how far
-// before and after a lane's (or cone's) x range the centre must already keep it [m] (the body
-// reaches about half its length ahead of and behind its centre; the yaw of the body adds a little).
+// Cone courses: lateral margin kept between the body and a lane limit or a cone [m]; how far
+// before and after a lane's cones the centre already keeps to the lane [m] (0: the body's ends
+// may reach over the gate while the car yaws into the next lane — keeping the whole body in the
+// lane's x range cost 4 km/h of pass speed, and the cones themselves judge the body); and the
+// stretch either side of a slalom cone over which the centre keeps its clearance [m] (about
+// half the body's length alongside the cone).
 constexpr double kLaneMargin_m = 0.10;
-constexpr double kLaneOverhang_m = 1.0;
+constexpr double kLaneOverhang_m = 0.0;
+constexpr double kConeAlongside_m = 1.0;
 constexpr double kConePreview_s = 0.35;
 // Race: distance kept between the body and the road edge on the racing line [m].
 constexpr double kRacingLineMargin_m = 1.0;
 constexpr double kConeMinPreview_m = 3.0;
 
 struct Lane {
+  std::string name;              // "entry", "side", "exit"
   double x0 = 0, x1 = 0, y = 0;  // first and last cone, centre line [m]
   double half_width_m = 0;       // centre to the lane limit (the cones' inner edges) [m]
 };
@@ -128,7 +133,7 @@ std::vector<Lane> lanesFromCones(const tracks::Track& t) {
   }
   std::vector<Lane> lanes;
   for (const auto& [gate, cones] : by_gate) {
-    Lane l{1e9, -1e9, 0};
+    Lane l{gate, 1e9, -1e9, 0};
     double ylo = 1e9, yhi = -1e9;
     for (const auto* c : cones) {
       l.x0 = std::min(l.x0, c->x_m);
@@ -334,8 +339,20 @@ Plan planManoeuvre(const Context& c) {
     p.setup.initial_gear = 3;
     std::vector<PathPoint> path;
     double course_start = 250, course_end = 311;
+    // What the course asks beyond standing cones: the car goes through each lane (its centre
+    // between the lane limits: a car that drives round the cones has not passed) and round
+    // each slalom cone on its side.
+    struct CourseCheck {
+      std::vector<Lane> lanes;
+      std::vector<size_t> row;        // slalom cones (track indices) in x order; the first is passed on the left
+      std::vector<bool> rounded;      // per row entry: passed on its side
+      double last_x = -1e9;
+      std::string missed;             // first lane left or cone passed on the wrong side
+    };
+    auto check = std::make_shared<CourseCheck>();
     if (lane) {
       const auto lanes = lanesFromCones(*c.track);
+      check->lanes = lanes;
       if (lanes.size() < 3) throw std::invalid_argument("lane-change needs a track with entry, side and exit lane cones");
       course_start = lanes.front().x0;
       course_end = lanes.back().x1;
@@ -366,6 +383,8 @@ Plan planManoeuvre(const Context& c) {
       if (row.size() < 2) throw std::invalid_argument("slalom needs a track with a row of cones");
       course_start = row.front()->x_m;
       course_end = row.back()->x_m;
+      for (const auto* cone : row) check->row.push_back(size_t(cone - c.track->cones().data()));
+      check->rounded.assign(row.size(), false);
       const double pitch = row[1]->x_m - row[0]->x_m;
       // Weave: the first cone on the left, the next on the right, … The centre keeps the body
       // clear of each cone while alongside it, holds the cones' line before the course and
@@ -376,7 +395,7 @@ Plan planManoeuvre(const Context& c) {
         if (x <= run_in || x >= run_out) return {row.front()->y_m - 0.2, row.front()->y_m + 0.2};
         for (size_t i = 0; i < row.size(); ++i) {
           const tracks::Cone& cone = *row[i];
-          if (std::abs(x - cone.x_m) <= kLaneOverhang_m) {
+          if (std::abs(x - cone.x_m) <= kConeAlongside_m) {
             const double edge = cone.base_radius_m + clear;
             return i % 2 == 0 ? std::array<double, 2>{cone.y_m + edge, cone.y_m + pitch}
                               : std::array<double, 2>{cone.y_m - pitch, cone.y_m - edge};
@@ -397,19 +416,48 @@ Plan planManoeuvre(const Context& c) {
     p.max_time_s = 30;
     const double end_x = course_end + 60;
     p.done = [end_x](Simulation& s) { return s.state().x_m > end_x || (s.time_s() > 3 && s.state().speed_mps < 1); };
-    const int n_cones = int(c.track->cones().size());
     auto furthest = std::make_shared<double>(-1e9);
-    p.observe = [furthest](Simulation& s) { *furthest = std::max(*furthest, s.state().x_m); };
-    p.finish = [entry_kmh, lane, n_cones, course_end, furthest](Simulation& s, RunResult& r) {
+    auto track = c.track;
+    p.observe = [furthest, check, track](Simulation& s) {
+      const double x = s.state().x_m, y = s.state().y_m;
+      *furthest = std::max(*furthest, x);
+      for (const Lane& l : check->lanes)
+        if (x >= l.x0 && x <= l.x1 && std::abs(y - l.y) > l.half_width_m && check->missed.empty())
+          check->missed = "outside the " + l.name + " lane";
+      for (size_t i = 0; i < check->row.size(); ++i) {
+        const tracks::Cone& cone = track->cones()[check->row[i]];
+        if (check->last_x < cone.x_m && x >= cone.x_m) {
+          const bool on_its_side = (i % 2 == 0) ? y > cone.y_m : y < cone.y_m;
+          if (on_its_side)
+            check->rounded[i] = true;
+          else if (check->missed.empty())
+            check->missed = "passed cone " + std::to_string(i + 1) + " on the wrong side";
+        }
+      }
+      check->last_x = x;
+    };
+    p.finish = [entry_kmh, lane, course_end, furthest, track, check](Simulation& s, RunResult& r) {
       r.results["entry_speed_kmh"] = entry_kmh;
+      // Which cones fell, by the gate or lane limit they mark ("entry_left", …; "cone" if unlabelled).
+      nlohmann::json by_gate = nlohmann::json::object();
+      const std::vector<bool> hit = s.conesHitMask();
+      for (size_t i = 0; i < hit.size() && i < track->cones().size(); ++i)
+        if (hit[i]) {
+          const std::string& g = track->cones()[i].gate;
+          by_gate[g.empty() ? "cone" : g] = by_gate.value(g.empty() ? "cone" : g, 0) + 1;
+        }
+      r.results["cones_hit_by_gate"] = by_gate;
       // Through the course: past its last gate (the car may coast to a stop after it).
       const bool through = *furthest > course_end + 1.0;
-      const bool pass = through && s.conesHit() == 0 && !s.spun();
-      if (lane) {
-        r.results["pass"] = pass;
-      } else {
-        r.results["cones_passed"] = through && !s.spun() ? n_cones - s.conesHit() : 0;
-        r.results["pass"] = pass;
+      const bool pass = through && s.conesHit() == 0 && !s.spun() && check->missed.empty();
+      r.results["pass"] = pass;
+      r.results["course_missed"] = check->missed.empty() ? nlohmann::json(nullptr) : nlohmann::json(check->missed);
+      if (!lane) {
+        // Cones rounded on their side and left standing.
+        int standing_rounded = 0;
+        for (size_t i = 0; i < check->row.size(); ++i)
+          standing_rounded += check->rounded[i] && !(check->row[i] < hit.size() && hit[check->row[i]]);
+        r.results["cones_passed"] = through && !s.spun() ? standing_rounded : 0;
       }
     };
   } else if (m == "race") {

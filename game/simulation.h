@@ -63,6 +63,7 @@ class Simulation {
   long long tick() const { return world_->tick(); }
   double distance_m() const { return distance_m_; }
   int conesHit() const { return world_->conesHit(); }
+  std::vector<bool> conesHitMask() const { return world_->conesHitMask(); }  // in track cone order
   const std::string& failure() const { return failure_; }
   // Heading of the velocity minus heading of the body, wrapped (true β, any magnitude) [rad].
   double bodySlip() const;

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 
 #include <gtest/gtest.h>
 
@@ -150,6 +151,29 @@ TEST(Manoeuvres, LaneChangeAtAFeasibleSpeedPassesWithAllConesStanding) {
   EXPECT_TRUE(r.results["pass"].get<bool>());
   // The cones ask for the grip the snow has: the peak lateral acceleration is near μ g.
   EXPECT_GT(std::max(r.metrics.lat_accel_max_mps2, -r.metrics.lat_accel_min_mps2), 0.7 * 0.4 * kG);
+}
+
+// A car that drives straight on past the side lane touches no cone (the side lane's cones are
+// 2 m to its left), but it has not done the lane change: the course check says so.
+TEST(Manoeuvres, DrivingRoundTheSideLaneIsNotAPass) {
+  const auto dir = std::filesystem::temp_directory_path() / "esplab_straight_on_test";
+  std::filesystem::create_directories(dir);
+  const auto log = dir / "straight.csv";
+  {
+    std::ofstream f(log);
+    f << "tick,steer_wheel_rad,throttle,brake,clutch,gear,auto_shift\n";
+    for (int t = 0; t < 20000; ++t) f << t << ",0,0.2,0,0,3,0\n";  // 20 s in 3rd, a little throttle, wheel straight
+  }
+  game::RunSettings s;
+  s.manoeuvre = "lane-change";
+  s.mode = "race-low";
+  s.speed_kmh = 40;
+  s.telemetry_hz = 0;
+  s.replay_path = log.string();
+  const game::RunResult r = game::runManoeuvre(s);
+  EXPECT_EQ(r.cones_hit, 0);
+  EXPECT_FALSE(r.results["pass"].get<bool>());
+  EXPECT_EQ(r.results["course_missed"].get<std::string>(), "outside the side lane");
 }
 
 // Issue 5 (thesis table 2.5, direction): past the slalom's limit on dry asphalt (66-70 km/h
