@@ -153,6 +153,24 @@ TEST(Manoeuvres, LaneChangeAtAFeasibleSpeedPassesWithAllConesStanding) {
   EXPECT_GT(std::max(r.metrics.lat_accel_max_mps2, -r.metrics.lat_accel_min_mps2), 0.7 * 0.4 * kG);
 }
 
+// The ISO 3888-1 double lane change has 30 m and 25 m transitions where ISO 3888-2 has 13.5 and
+// 12.5 m: on the same snow the course is passable far faster (60 km/h here, against about
+// 44 km/h for ISO 3888-2): what limits a cone course is the lateral acceleration its geometry
+// asks for at the speed, v²κ, against μ g.
+TEST(Manoeuvres, DoubleLaneChangeOnSnowPassesWhereTheObstacleAvoidanceCourseCannot) {
+  game::RunSettings s;
+  s.manoeuvre = "lane-change";
+  s.mode = "race-low";
+  s.speed_kmh = 60;
+  s.telemetry_hz = 0;
+  s.track = "double-lane-change";
+  const game::RunResult dlc = game::runManoeuvre(s);
+  EXPECT_TRUE(dlc.results["pass"].get<bool>()) << dlc.results.dump();
+  s.track = "lane-change";
+  const game::RunResult oa = game::runManoeuvre(s);
+  EXPECT_FALSE(oa.results["pass"].get<bool>());
+}
+
 // A car that drives straight on past the side lane touches no cone (the side lane's cones are
 // 2 m to its left), but it has not done the lane change: the course check says so.
 TEST(Manoeuvres, DrivingRoundTheSideLaneIsNotAPass) {

@@ -18,10 +18,11 @@ using test::builtIn;
 double mu(const Track& t, double x, double y) { return t.muAt(x, y); }
 
 TEST(BuiltInTracks, AllListedAndBuild) {
-  const std::vector<std::string> expected{"accel-test",     "accel-test-dry", "brake-test",
-                                          "brake-test-dry", "lane-change",    "lane-change-dry",
-                                          "race",           "skidpad",        "skidpad-dry",
-                                          "slalom",         "snow-handling",  "split-mu"};
+  const std::vector<std::string> expected{"accel-test",         "accel-test-dry",         "brake-test",
+                                          "brake-test-dry",     "double-lane-change",     "double-lane-change-dry",
+                                          "lane-change",        "lane-change-dry",        "race",
+                                          "skidpad",            "skidpad-dry",            "slalom",
+                                          "snow-handling",      "split-mu"};
   EXPECT_EQ(builtInTrackNames(), expected);
   for (const std::string& n : expected) {
     const Track& t = builtIn(n);
@@ -125,6 +126,39 @@ TEST(BuiltInTracks, LaneChangeGatesHaveIso3888_2Widths) {
   }
   EXPECT_NEAR(builtIn("lane-change").muAt(280, 3), 0.4, 1e-12);
   EXPECT_NEAR(builtIn("lane-change-dry").muAt(280, 3), 1.0, 1e-12);
+}
+
+TEST(BuiltInTracks, DoubleLaneChangeGatesHaveIso3888_1Dimensions) {
+  // reference.md: sections 15 / 30 / 25 / 25 / 15 m, lanes 1.1w+0.25, 1.2w+0.25, 1.3w+0.25 for
+  // w = 1.808 m, side lane offset 3.5 m (taken centre to centre).
+  const double w = 1.808;
+  const struct {
+    const char* label;
+    double from, to, width, centre;
+  } lanes[] = {{"entry", 250, 265, 1.1 * w + 0.25, 0.0},
+               {"side", 295, 320, 1.2 * w + 0.25, 3.5},
+               {"exit", 345, 360, 1.3 * w + 0.25, 0.5 * (1.3 - 1.1) * w}};
+  for (const char* name : {"double-lane-change", "double-lane-change-dry"}) {
+    const Track& t = builtIn(name);
+    for (const auto& lane : lanes) {
+      double left = -1e9, right = 1e9, xmin = 1e9, xmax = -1e9;
+      for (const Cone& c : t.cones()) {
+        const std::string g = c.gate;
+        if (g == std::string(lane.label) + "_left") left = c.y_m - c.base_radius_m;
+        else if (g == std::string(lane.label) + "_right") right = c.y_m + c.base_radius_m;
+        else continue;
+        xmin = std::min(xmin, c.x_m);
+        xmax = std::max(xmax, c.x_m);
+      }
+      EXPECT_NEAR(left - right, lane.width, 1e-3) << name << " " << lane.label;
+      EXPECT_NEAR(0.5 * (left + right), lane.centre, 1e-3) << name << " " << lane.label;
+      EXPECT_NEAR(xmin, lane.from, 1e-9);
+      EXPECT_NEAR(xmax, lane.to, 1e-9);
+    }
+    for (const Cone& c : t.cones()) EXPECT_NE(t.surfaceAt(c.x_m, c.y_m), Surface::Grass);
+  }
+  EXPECT_NEAR(builtIn("double-lane-change").muAt(300, 3), 0.4, 1e-12);
+  EXPECT_NEAR(builtIn("double-lane-change-dry").muAt(300, 3), 1.0, 1e-12);
 }
 
 TEST(BuiltInTracks, StraightsAreLongEnough) {
