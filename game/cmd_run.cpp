@@ -52,7 +52,7 @@ void addRunCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--speed-kmh", rs->speed_kmh, "Entry / initial speed")->check(CLI::Range(5.0, 300.0));
   cmd->add_option("--tcs-slip-pct", rs->tcs_slip_pct, "Override the mode's TCS slip target")->check(CLI::Range(2.0, 35.0));
   cmd->add_option("--laps", rs->laps, "race: laps to drive")->check(CLI::Range(1, 50));
-  cmd->add_flag("--find-max-speed", rs->find_max_speed, "lane-change: search the highest passing entry speed");
+  cmd->add_flag("--find-max-speed", rs->find_max_speed, "lane-change, slalom: search the highest passing entry speed (to 0.25 km/h)");
   cmd->add_option("--telemetry", *telemetry, "Write telemetry CSV to FILE");
   cmd->add_option("--telemetry-hz", rs->telemetry_hz, "Telemetry rate")->check(CLI::Range(1.0, 1000.0));
   cmd->add_option("--json", *json, "Write the result as JSON to FILE ('-' for stdout)");

@@ -724,8 +724,9 @@ std::vector<std::string> manoeuvreNames() {
 
 RunResult runManoeuvre(const RunSettings& rs) {
   if (rs.manoeuvre == "fmvss126") return runFmvss(rs);
-  if (rs.manoeuvre == "lane-change" && rs.find_max_speed) {
-    // Highest passing entry speed: scan down from 110 km/h in 4 km/h steps, then bisect to 1 km/h.
+  if ((rs.manoeuvre == "lane-change" || rs.manoeuvre == "slalom") && rs.find_max_speed) {
+    // Highest passing entry speed: scan down from 110 km/h in 4 km/h steps, then bisect to
+    // 0.25 km/h (ESP modes differ by about a km/h at a cone course's limit).
     RunSettings s = rs;
     s.find_max_speed = false;
     auto passes = [&](double v, RunResult* out) {
@@ -754,7 +755,7 @@ RunResult runManoeuvre(const RunSettings& rs) {
       r.results["max_pass_speed_kmh"] = nullptr;
       return r;
     }
-    while (hi - lo > 1.0) {
+    while (hi - lo > 0.25) {
       const double mid = 0.5 * (lo + hi);
       RunResult r;
       const bool ok = passes(mid, &r);

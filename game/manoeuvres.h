@@ -19,7 +19,7 @@ struct RunSettings {
   double speed_kmh = 0;           // entry / initial speed; 0 = the manoeuvre's default [km/h]
   double tcs_slip_pct = 0;        // > 0: override the mode's TCS slip target [%]
   int laps = 1;                   // race: timed laps (the clock starts at the first line crossing)
-  bool find_max_speed = false;    // lane-change: search the highest passing entry speed
+  bool find_max_speed = false;    // lane-change, slalom: search the highest passing entry speed (to 0.25 km/h)
   double telemetry_hz = 100;      // [Hz]; 0 = none
   std::string replay_path;        // replay this input log instead of the manoeuvre's driver
   std::string record_inputs_path; // write the driver's inputs (tick, steer, throttle, brake, clutch, gear)

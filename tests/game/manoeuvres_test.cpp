@@ -194,6 +194,36 @@ TEST(Manoeuvres, DrivingRoundTheSideLaneIsNotAPass) {
   EXPECT_EQ(r.results["course_missed"].get<std::string>(), "outside the side lane");
 }
 
+// Issue 5: just past a cone course's limit, race mode passes with every cone standing where
+// the car without ESP touches one. The margin is small, as it must be (no ESP makes grip; its
+// braking slows and steadies the car a little): `--find-max-speed` gives 52.5 km/h off against
+// 53.5 km/h race for the slalom on dry, and 44.25 against 44.5 km/h for the lane change on
+// snow. The speeds below sit inside those windows.
+TEST(Manoeuvres, JustPastTheLimitRaceModePassesWithAllConesWhereOffHitsOne) {
+  game::RunSettings s;
+  s.telemetry_hz = 0;
+  auto run = [&](const std::string& manoeuvre, const std::string& mode, double kmh, double mu) {
+    s.manoeuvre = manoeuvre;
+    s.mode = mode;
+    s.speed_kmh = kmh;
+    s.mu = mu;
+    return game::runManoeuvre(s);
+  };
+  const game::RunResult slalom_off = run("slalom", "off", 53.0, 1.0);
+  const game::RunResult slalom_race = run("slalom", "race", 53.0, 1.0);
+  EXPECT_GE(slalom_off.cones_hit, 1);
+  EXPECT_FALSE(slalom_off.results["pass"].get<bool>());
+  EXPECT_EQ(slalom_race.cones_hit, 0);
+  EXPECT_EQ(slalom_race.results["cones_passed"].get<int>(), 5);
+  EXPECT_TRUE(slalom_race.results["pass"].get<bool>());
+  const game::RunResult lane_off = run("lane-change", "off-low", 44.5, 0);
+  const game::RunResult lane_race = run("lane-change", "race-low", 44.5, 0);
+  EXPECT_GE(lane_off.cones_hit, 1);
+  EXPECT_FALSE(lane_off.results["pass"].get<bool>());
+  EXPECT_EQ(lane_race.cones_hit, 0);
+  EXPECT_TRUE(lane_race.results["pass"].get<bool>());
+}
+
 // Issue 5 (thesis table 2.5, direction): past the slalom's limit on dry asphalt (66-70 km/h
 // against about 52 km/h clean) the driver asks more than the tyres give. Without ESP the tail
 // comes round and the car spins in most of these runs; race mode brakes the outer front wheel
