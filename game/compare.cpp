@@ -362,7 +362,7 @@ double expectedCost(const RunSettings& s) {
   if (s.manoeuvre == "lane-change") return s.find_max_speed ? 30 : 6;
   if (s.manoeuvre == "fmvss126") return 5;
   if (s.manoeuvre == "skidpad") return 2.5;
-  if (s.manoeuvre == "slalom") return 1.7;
+  if (s.manoeuvre == "slalom") return s.find_max_speed ? 15 : 1.7;
   return 0.15;
 }
 
@@ -532,6 +532,14 @@ std::vector<RunSpec> buildMatrix(const CompareSettings& settings) {
             s.label += ", driver " + number2(a);
           }
           add(s);
+          // Cone courses: the thesis's entry speed is beyond any mode's limit, so each mode's
+          // highest clean entry speed is searched too (where the modes differ).
+          if (m == "lane-change" || m == "slalom") {
+            s.settings.find_max_speed = true;
+            s.id += "-limit";
+            s.label += ", limit";
+            add(s);
+          }
         }
     }
   }

@@ -413,8 +413,9 @@ Plan planManoeuvre(const Context& c) {
     d.throttle_off_after = lane;  // ISO 3888-2: throttle released at the entry gate
     d.throttle_off_s_m = course_start;
     p.driver = pathDriver(c, path, false, d);
-    p.max_time_s = 30;
     const double end_x = course_end + 60;
+    // Time to coast from the start to past the course at half the entry speed, and some.
+    p.max_time_s = 10 + (end_x - p.setup.start.x_m) / std::max(3.0, 0.5 * entry_kmh / 3.6);
     p.done = [end_x](Simulation& s) { return s.state().x_m > end_x || (s.time_s() > 3 && s.state().speed_mps < 1); };
     auto furthest = std::make_shared<double>(-1e9);
     auto track = c.track;
@@ -725,51 +726,50 @@ std::vector<std::string> manoeuvreNames() {
 RunResult runManoeuvre(const RunSettings& rs) {
   if (rs.manoeuvre == "fmvss126") return runFmvss(rs);
   if ((rs.manoeuvre == "lane-change" || rs.manoeuvre == "slalom") && rs.find_max_speed) {
-    // Highest passing entry speed: scan down from 110 km/h in 4 km/h steps, then bisect to
-    // 0.25 km/h (ESP modes differ by about a km/h at a cone course's limit).
+    // Highest passing entry speed, as the test is run on a proving ground: raise the entry
+    // speed in 4 km/h steps from 20 km/h until a run fails, then bisect between the last pass
+    // and that failure to 0.25 km/h (ESP modes differ by about a km/h at a cone course's limit).
+    const auto t0 = std::chrono::steady_clock::now();
     RunSettings s = rs;
     s.find_max_speed = false;
-    auto passes = [&](double v, RunResult* out) {
+    double simulated = 0, setup = 0;
+    auto attempt = [&](double v, RunResult& out) {
       s.speed_kmh = v;
-      RunResult r = runOnce(s);
-      const bool ok = r.completed && r.results.value("pass", false);
-      if (out) *out = std::move(r);
-      return ok;
+      out = runOnce(s);
+      simulated += out.simulated_s;
+      setup += out.setup_s;
+      return out.completed && out.results.value("pass", false);
     };
-    double lo = 0, hi = 0;
-    RunResult best;
-    double simulated = 0;
-    for (double v = 110; v >= 30; v -= 4) {
-      RunResult r;
-      const bool ok = passes(v, &r);
-      simulated += r.simulated_s;
-      if (ok) {
-        lo = v;
-        hi = v + 4;
-        best = std::move(r);
+    auto finish = [&](RunResult r, const nlohmann::json& max_pass) {
+      r.results["max_pass_speed_kmh"] = max_pass;
+      r.simulated_s = simulated;
+      r.setup_s = setup;
+      r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      return r;
+    };
+    constexpr double kFirst_kmh = 20, kStep_kmh = 4, kLast_kmh = 150, kResolution_kmh = 0.25;
+    RunResult best, last;
+    if (!attempt(kFirst_kmh, best)) return finish(std::move(best), nullptr);
+    double lo = kFirst_kmh, hi = 0;
+    for (double v = kFirst_kmh + kStep_kmh; v <= kLast_kmh; v += kStep_kmh) {
+      if (!attempt(v, last)) {
+        hi = v;
         break;
       }
+      lo = v;
+      best = std::move(last);
     }
-    if (lo == 0) {
-      RunResult r = runOnce(s);
-      r.results["max_pass_speed_kmh"] = nullptr;
-      return r;
-    }
-    while (hi - lo > 0.25) {
+    if (hi == 0) return finish(std::move(best), lo);  // passes at every speed tried
+    while (hi - lo > kResolution_kmh) {
       const double mid = 0.5 * (lo + hi);
-      RunResult r;
-      const bool ok = passes(mid, &r);
-      simulated += r.simulated_s;
-      if (ok) {
+      if (attempt(mid, last)) {
         lo = mid;
-        best = std::move(r);
+        best = std::move(last);
       } else {
         hi = mid;
       }
     }
-    best.results["max_pass_speed_kmh"] = lo;
-    best.simulated_s = simulated;
-    return best;
+    return finish(std::move(best), lo);
   }
   return runOnce(rs);
 }

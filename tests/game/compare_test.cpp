@@ -101,8 +101,11 @@ TEST(CompareMatrix, DefaultMatrixIsIssueSix) {
   EXPECT_EQ(per["brake"], 6);        // abs, none x N, 2, 4
   EXPECT_EQ(per["accel"], 4);        // none + abs-tcs at 5, 10, 15 %
   EXPECT_EQ(per["skidpad"], 5);      // abs-tcs + race-low, ice, snow, off-low
-  EXPECT_EQ(per["lane-change"], 5);
-  EXPECT_EQ(per["slalom"], 5);
+  EXPECT_EQ(per["lane-change"], 10);  // the five modes at the thesis's speed, and each one's limit
+  EXPECT_EQ(per["slalom"], 10);
+  int limits = 0;
+  for (const RunSpec& s : m) limits += s.settings.find_max_speed;
+  EXPECT_EQ(limits, 10);
   EXPECT_EQ(per["race"], 10);        // normal, sport, race, off, abs-tcs x 0.95, 1.08
   EXPECT_EQ(per["split-mu"], 2);
   EXPECT_EQ(per["fmvss126"], 2);
