@@ -1,9 +1,11 @@
 #include "tracks/track_builder.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <numbers>
+#include <thread>
 
 #include "common/load_error.h"
 #include "tracks/centre_line.h"
@@ -49,6 +51,31 @@ struct NearestField {
 struct Vec2 {
   double x, y;
 };
+
+// Runs work(band, field) for every band of `rows_per_band` rows in [0, rows) on up to two
+// threads, each with its own NearestField (a copy of `proto`). Bands write disjoint rows, so
+// the result does not depend on the thread count or order.
+template <class Work>
+void forEachBand(int rows, int rows_per_band, const NearestField& proto, Work work) {
+  const int bands = (rows + rows_per_band - 1) / rows_per_band;
+  std::atomic<int> next{0};
+  auto worker = [&] {
+    NearestField field = proto;
+    for (int b = next++; b < bands; b = next++) {
+      field.row0 = b * rows_per_band;
+      field.rows = std::min(rows_per_band, rows - field.row0);
+      work(field);
+    }
+  };
+  const unsigned hw = std::thread::hardware_concurrency();
+  if (hw < 2 || bands < 2) {
+    worker();
+    return;
+  }
+  std::thread helper(worker);
+  worker();
+  helper.join();
+}
 
 // Stamps the segments' quads into the field (see track_builder.h).
 void stampSegments(const std::vector<LinePoint>& line, bool closed, double reach, NearestField& f) {
@@ -210,7 +237,14 @@ Ambient makeAmbient(const std::vector<LinePoint>& line, bool closed, double x0, 
   a.h = std::max(2.0, sigma / 5);
   a.nx = static_cast<int>(std::ceil((x1 - x0) / a.h)) + 1;
   a.ny = static_cast<int>(std::ceil((y1 - y0) / a.h)) + 1;
-  const TrackProjector proj(line, closed);
+  // The nearest road point's height, on a line thinned to about half the coarse grid's spacing:
+  // the heights are blurred over sigma next, and the full line costs eight times the search.
+  const double spacing = line.size() > 1 ? line.back().s_m / double(line.size() - 1) : 1.0;
+  const size_t stride = std::max<size_t>(1, static_cast<size_t>(0.5 * a.h / std::max(spacing, 1e-3)));
+  std::vector<LinePoint> coarse;
+  for (size_t i = 0; i < line.size(); i += stride) coarse.push_back(line[i]);
+  if ((line.size() - 1) % stride != 0) coarse.push_back(line.back());
+  const TrackProjector proj(coarse, closed);
   a.z.resize(static_cast<size_t>(a.nx) * a.ny);
   for (int j = 0; j < a.ny; ++j)
     for (int i = 0; i < a.nx; ++i) {
@@ -365,16 +399,15 @@ Track buildTrack(const TrackSpec& spec) {
   // Samples in the blend zone; smoothed below because the nearest road point, and with it the
   // base height, jumps across medial axes (e.g. at the centre of a hairpin).
   std::vector<uint8_t> blend_mask(heights.size(), 0);
-  for (int band = 0; band < ny; band += kBandRows) {
-    field.row0 = band;
-    field.rows = std::min(kBandRows, ny - band);
-    stampSegments(line, spec.closed, reach, field);
-    for (int j = band; j < band + field.rows; ++j)
+  forEachBand(ny, kBandRows, field, [&](NearestField& f) {
+    const int band = f.row0;
+    stampSegments(line, spec.closed, reach, f);
+    for (int j = band; j < band + f.rows; ++j)
       for (int i = 0; i < nx; ++i) {
         const size_t idx = static_cast<size_t>(j) * nx + i;
         const double px = x0 + i * h, py = y0 + j * h;
         double z;
-        const int k = field.seg[static_cast<size_t>(j - band) * nx + i];
+        const int k = f.seg[static_cast<size_t>(j - band) * nx + i];
         if (k < 0) {
           z = ambient.at(px, py);
         } else {
@@ -392,7 +425,7 @@ Track buildTrack(const TrackSpec& spec) {
         if (rough) z += spec.roughness.amplitude_m * noise.at(px, py);
         heights[idx] = static_cast<float>(z);
       }
-  }
+  });
 
   smoothMasked(heights, blend_mask, nx, ny, std::max(1, static_cast<int>(std::lround(2.0 / h))));
   blend_mask = {};
@@ -445,16 +478,15 @@ Track buildTrack(const TrackSpec& spec) {
   field.y0 = y0 + 0.5 * h;
   track.surface_map_.assign(static_cast<size_t>(nx - 1) * (ny - 1),
                             static_cast<uint8_t>(terrain.off_road));
-  for (int band = 0; band < ny - 1; band += kBandRows) {
-    field.row0 = band;
-    field.rows = std::min(kBandRows, ny - 1 - band);
-    stampSegments(line, spec.closed, flat_reach + h, field);
-    for (int j = band; j < band + field.rows; ++j)
+  forEachBand(ny - 1, kBandRows, field, [&](NearestField& f) {
+    const int band = f.row0;
+    stampSegments(line, spec.closed, flat_reach + h, f);
+    for (int j = band; j < band + f.rows; ++j)
       for (int i = 0; i < nx - 1; ++i) {
         const size_t idx = static_cast<size_t>(j) * (nx - 1) + i;
-        const int k = field.seg[static_cast<size_t>(j - band) * (nx - 1) + i];
+        const int k = f.seg[static_cast<size_t>(j - band) * (nx - 1) + i];
         if (k < 0) continue;
-        const RoadPlace r = placeOf(line, spec.closed, k, field.x0 + i * h, field.y0 + j * h);
+        const RoadPlace r = placeOf(line, spec.closed, k, f.x0 + i * h, f.y0 + j * h);
         if (r.beyond_edge > spec.kerb_width_m) continue;
         Surface s = spec.road_surface;
         if (r.on_road)
@@ -462,7 +494,7 @@ Track buildTrack(const TrackSpec& spec) {
             if (inZone(z, r.s, r.offset)) s = z.surface;
         track.surface_map_[idx] = static_cast<uint8_t>(s);
       }
-  }
+  });
 
   // Cones, timing lines and the start pose, all placed along the centre line.
   const TrackProjector proj(track.centre_line_, spec.closed);
