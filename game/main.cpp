@@ -1,6 +1,7 @@
 // esplab: the command-line entry point. Subcommands live in game/cmd_*.cpp.
 #include <cstdio>
 #include <iostream>
+#include <stdexcept>
 
 #include <CLI/CLI.hpp>
 
@@ -25,6 +26,9 @@ int main(int argc, char** argv) {
     const int rc = app.exit(e);
     return rc == 0 ? 0 : 2;
   } catch (const esplab::LoadError& e) {
+    std::cerr << "esplab: " << e.what() << "\n";
+    return 2;
+  } catch (const std::invalid_argument& e) {  // a bad name or a bad combination of options
     std::cerr << "esplab: " << e.what() << "\n";
     return 2;
   } catch (const std::exception& e) {

@@ -725,7 +725,11 @@ std::vector<std::string> manoeuvreNames() {
 
 RunResult runManoeuvre(const RunSettings& rs) {
   if (rs.manoeuvre == "fmvss126") return runFmvss(rs);
-  if ((rs.manoeuvre == "lane-change" || rs.manoeuvre == "slalom") && rs.find_max_speed) {
+  if (rs.find_max_speed && rs.manoeuvre != "lane-change" && rs.manoeuvre != "slalom")
+    throw std::invalid_argument("--find-max-speed applies to lane-change and slalom, not '" + rs.manoeuvre + "'");
+  if (rs.find_max_speed && !rs.replay_path.empty())
+    throw std::invalid_argument("--find-max-speed searches entry speeds with the path driver; it cannot replay an input log");
+  if (rs.find_max_speed) {
     // Highest passing entry speed, as the test is run on a proving ground: raise the entry
     // speed in 4 km/h steps from 20 km/h until a run fails, then bisect between the last pass
     // and that failure to 0.25 km/h (ESP modes differ by about a km/h at a cone course's limit).

@@ -135,6 +135,10 @@ TEST(Manoeuvres, UnknownManoeuvreOrModeIsAnError) {
   s.manoeuvre = "brake";
   s.mode = "no-such-mode";
   EXPECT_ANY_THROW(game::runManoeuvre(s));
+  game::RunSettings limit;
+  limit.manoeuvre = "brake";
+  limit.find_max_speed = true;
+  EXPECT_THROW(game::runManoeuvre(limit), std::invalid_argument);  // only cone courses have a limit
 }
 
 // Issue 5, ISO 3888-2 at a speed the course allows: on snow (μ 0.4) the smoothest path through
