@@ -16,3 +16,5 @@ esplab_module_tests(esp esplab_esp)
 esplab_module_tests(tracks esplab_tracks)
 esplab_module_tests(physics esplab_physics)
 esplab_module_tests(game esplab_game)
+# The CLI tests (tests/game/main_test.cpp) run the built esplab binary.
+add_dependencies(game_tests esplab)
