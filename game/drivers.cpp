@@ -48,7 +48,7 @@ void PathDriver::planSpeed(std::vector<PathPoint>& path, bool closed, double a_l
     path[i].speed_limit_mps = std::min(v_max, k[i] > 1e-6 ? std::sqrt(a_lat / k[i]) : v_max);
   // Backward pass (braking) and forward pass (traction); twice round a closed loop so the
   // limits carry across the start line.
-  auto gap = [&](size_t a, size_t b) {
+  auto chord = [&](size_t a, size_t b) {
     return std::max(1e-3, std::hypot(path[b].x_m - path[a].x_m, path[b].y_m - path[a].y_m));
   };
   const int rounds = closed ? 2 : 1;
@@ -56,14 +56,14 @@ void PathDriver::planSpeed(std::vector<PathPoint>& path, bool closed, double a_l
     for (size_t c = n; c-- > 0;) {
       if (!closed && c == n - 1) continue;
       const size_t j = (c + 1) % n;
-      const double v2 = path[j].speed_limit_mps * path[j].speed_limit_mps + 2 * a_brake * gap(c, j);
+      const double v2 = path[j].speed_limit_mps * path[j].speed_limit_mps + 2 * a_brake * chord(c, j);
       path[c].speed_limit_mps = std::min(path[c].speed_limit_mps, std::sqrt(v2));
     }
   for (int r = 0; r < rounds; ++r)
     for (size_t c = 0; c < n; ++c) {
       if (!closed && c == 0) continue;
       const size_t p = (c + n - 1) % n;
-      const double v2 = path[p].speed_limit_mps * path[p].speed_limit_mps + 2 * a_drive * gap(p, c);
+      const double v2 = path[p].speed_limit_mps * path[p].speed_limit_mps + 2 * a_drive * chord(p, c);
       path[c].speed_limit_mps = std::min(path[c].speed_limit_mps, std::sqrt(v2));
     }
 }
@@ -92,7 +92,7 @@ double PathDriver::gap(int a, int b) const {
 
 int PathDriver::nearest(double x, double y) {
   const int n = int(path_.size());
-  if (hint_ < 0) {  // first call: the whole path
+  auto wholePath = [&] {
     double best_d = 1e18;
     for (int i = 0; i < n; ++i) {
       const double ex = path_[size_t(i)].x_m - x, ey = path_[size_t(i)].y_m - y;
@@ -102,12 +102,17 @@ int PathDriver::nearest(double x, double y) {
       }
     }
     return hint_;
-  }
+  };
+  if (hint_ < 0) return wholePath();  // first call
   int best = hint_;
   double best_d = 1e18;
-  // Local search around the last index: the car moves a fraction of a sample per tick, and the
-  // window still catches up after a short excursion (samples are 0.5-1 m apart).
-  for (int d = -8; d <= 32; ++d) {
+  // Local search around the last index: the car moves a fraction of a sample per tick. After a
+  // slide or a spin the nearest point may have jumped (across a hairpin, say): when the best
+  // point lies on the window's edge or the car is more than 5 m off, the whole path is searched.
+  constexpr int kBack = 8, kAhead = 32;
+  constexpr double kFar_m2 = 25;
+  int best_d_index = 0;
+  for (int d = -kBack; d <= kAhead; ++d) {
     int i = hint_ + d;
     if (closed_)
       i = (i % n + n) % n;
@@ -118,8 +123,11 @@ int PathDriver::nearest(double x, double y) {
     if (dd < best_d) {
       best_d = dd;
       best = i;
+      best_d_index = d;
     }
   }
+  const bool at_open_end = !closed_ && (best == 0 || best == n - 1);
+  if (((best_d_index == -kBack || best_d_index == kAhead) && !at_open_end) || best_d > kFar_m2) return wholePath();
   hint_ = best;
   return best;
 }

@@ -82,15 +82,16 @@ std::vector<PathPoint> straightPath(double x0, double x1, const std::function<do
 // before and after a lane's cones the centre already keeps to the lane [m] (0: the body's ends
 // may reach over the gate while the car yaws into the next lane — keeping the whole body in the
 // lane's x range cost 4 km/h of pass speed, and the cones themselves judge the body); and the
-// stretch either side of a slalom cone over which the centre keeps its clearance [m] (about
-// half the body's length alongside the cone).
+// stretch either side of a slalom cone over which the centre keeps its clearance [m] (the 2 m
+// window is about half the body's length). The driver's preview through a cone course [s], and
+// at least [m]: shorter than on a road, the cones ask for precision at low speed.
 constexpr double kLaneMargin_m = 0.10;
 constexpr double kLaneOverhang_m = 0.0;
 constexpr double kConeAlongside_m = 1.0;
 constexpr double kConePreview_s = 0.35;
+constexpr double kConeMinPreview_m = 3.0;
 // Race: distance kept between the body and the road edge on the racing line [m].
 constexpr double kRacingLineMargin_m = 1.0;
-constexpr double kConeMinPreview_m = 3.0;
 
 struct Lane {
   std::string name;              // "entry", "side", "exit"
@@ -390,18 +391,23 @@ Plan planManoeuvre(const Context& c) {
       // clear of each cone while alongside it, holds the cones' line before the course and
       // after it, and may swing up to a pitch to either side in between.
       const double clear = 0.5 * c.car.width_m + kLaneMargin_m;
-      path = corridorPath(0, 500, [row, pitch, clear](double x) -> std::array<double, 2> {
+      // The swing between cones stays on the road (and within a pitch of the cones' line).
+      const auto& road = c.track->centreLine().front();
+      const double swing_left = std::max(clear, std::min(pitch, road.width_left_m - clear));
+      const double swing_right = std::max(clear, std::min(pitch, road.width_right_m - clear));
+      path = corridorPath(0, 500, [row, clear, swing_left, swing_right](double x) -> std::array<double, 2> {
+        const double pitch = row[1]->x_m - row[0]->x_m;
         const double run_in = row.front()->x_m - 1.5 * pitch, run_out = row.back()->x_m + 1.5 * pitch;
         if (x <= run_in || x >= run_out) return {row.front()->y_m - 0.2, row.front()->y_m + 0.2};
         for (size_t i = 0; i < row.size(); ++i) {
           const tracks::Cone& cone = *row[i];
           if (std::abs(x - cone.x_m) <= kConeAlongside_m) {
             const double edge = cone.base_radius_m + clear;
-            return i % 2 == 0 ? std::array<double, 2>{cone.y_m + edge, cone.y_m + pitch}
-                              : std::array<double, 2>{cone.y_m - pitch, cone.y_m - edge};
+            return i % 2 == 0 ? std::array<double, 2>{cone.y_m + edge, std::max(cone.y_m + edge, cone.y_m + swing_left)}
+                              : std::array<double, 2>{std::min(cone.y_m - edge, cone.y_m - swing_right), cone.y_m - edge};
           }
         }
-        return {row.front()->y_m - pitch, row.front()->y_m + pitch};
+        return {row.front()->y_m - swing_right, row.front()->y_m + swing_left};
       });
     }
     PathDriverSettings d = driverSettings(c);
@@ -763,7 +769,10 @@ RunResult runManoeuvre(const RunSettings& rs) {
       lo = v;
       best = std::move(last);
     }
-    if (hi == 0) return finish(std::move(best), lo);  // passes at every speed tried
+    if (hi == 0) {  // passes at every speed tried: the limit lies beyond the search
+      best.results["max_pass_speed_capped"] = true;
+      return finish(std::move(best), lo);
+    }
     while (hi - lo > kResolution_kmh) {
       const double mid = 0.5 * (lo + hi);
       if (attempt(mid, last)) {

@@ -2,6 +2,7 @@
 
 #include <BulletCollision/CollisionShapes/btHeightfieldTerrainShape.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace physics {
@@ -11,9 +12,13 @@ TileRayHit rayTestTile(const tracks::HeightTile& t, const btVector3& from, const
   const double h = t.spacing_m;
   const double u0 = (from.x() - t.origin_x_m) / h, v0 = (from.y() - t.origin_y_m) / h;
   const double u1 = (to.x() - t.origin_x_m) / h, v1 = (to.y() - t.origin_y_m) / h;
-  const int i_lo = std::max(0, int(std::floor(std::min(u0, u1)))), i_hi = std::min(t.nx - 2, int(std::floor(std::max(u0, u1))));
-  const int j_lo = std::max(0, int(std::floor(std::min(v0, v1)))), j_hi = std::min(t.ny - 2, int(std::floor(std::max(v0, v1))));
-  if (i_hi < i_lo || j_hi < j_lo) return out;  // off the tile
+  // Cells under the segment's ground projection; a point on the far edge of the grid belongs
+  // to the last cell.
+  auto cell = [](double c, int cells) { return std::clamp(int(std::floor(c)), 0, cells - 1); };
+  const double u_min = std::min(u0, u1), u_max = std::max(u0, u1), v_min = std::min(v0, v1), v_max = std::max(v0, v1);
+  if (u_max < 0 || v_max < 0 || u_min > t.nx - 1 || v_min > t.ny - 1) return out;  // off the tile
+  const int i_lo = cell(u_min, t.nx - 1), i_hi = cell(u_max, t.nx - 1);
+  const int j_lo = cell(v_min, t.ny - 1), j_hi = cell(v_max, t.ny - 1);
   if ((i_hi - i_lo + 1) * (j_hi - j_lo + 1) > max_cells) {
     out.handled = false;
     return out;
@@ -35,7 +40,9 @@ TileRayHit rayTestTile(const tracks::HeightTile& t, const btVector3& from, const
         // Gap between the segment and the plane, linear in the fraction f: g(f) = g0 + f·(g1 − g0).
         const double g0 = from.z() - (c + ga * a0 + gb * b0);
         const double g1 = g0 + dz - (ga * du + gb * dv);
-        if (g0 < 0 || g1 > 0 || g0 == g1) continue;  // starts below, or never reaches the plane
+        // Downward crossings only: a wheel's ray starts above the ground; one that starts
+        // below it has no ground to stand on (Bullet would report the face from underneath).
+        if (g0 < 0 || g1 > 0 || g0 == g1) continue;
         const double f = g0 / (g0 - g1);
         if (f >= out.fraction) continue;
         const double a = a0 + f * du, b = b0 + f * dv;

@@ -40,11 +40,11 @@ struct TerrainHit {
   int cell_i = -1, cell_j = -1;         // heightfield cell (column, row) in that tile
 };
 
-// First crossing of the segment from → to with a tile's triangulated surface, triangulated as
-// btHeightfieldTerrainShape does (each cell split along its (i, j)–(i+1, j+1) diagonal).
-// `fraction` in [0, 1] along the segment. Segments whose ground projection spans more than
-// `max_cells` cells are not handled (returns false with `handled` false) so the caller can
-// fall back to Bullet's own ray test.
+// First downward crossing of the segment from → to with a tile's surface, triangulated as
+// btHeightfieldTerrainShape does by default (each cell split along its (i+1, j)–(i, j+1)
+// diagonal; a test checks this against Bullet's ray test). `fraction` in [0, 1] along the
+// segment. A segment whose ground projection spans more than `max_cells` cells is not tested
+// (`handled` false), so the caller can fall back to Bullet's own ray test.
 struct TileRayHit {
   bool handled = true;
   bool hit = false;

@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <atomic>
+#include <exception>
+#include <mutex>
+#include <system_error>
 #include <cmath>
 #include <cstdint>
 #include <numbers>
@@ -52,29 +55,42 @@ struct Vec2 {
   double x, y;
 };
 
-// Runs work(band, field) for every band of `rows_per_band` rows in [0, rows) on up to two
-// threads, each with its own NearestField (a copy of `proto`). Bands write disjoint rows, so
-// the result does not depend on the thread count or order.
+// Runs work(field) for every band of `rows_per_band` rows in [0, rows), field.row0/rows set to
+// the band, on up to `max_threads` threads (0: two if the machine has them), each with its own
+// NearestField (a copy of `proto`). Bands write disjoint rows, so the result does not depend on
+// the thread count or order. An exception in any band is rethrown here after both threads end.
 template <class Work>
-void forEachBand(int rows, int rows_per_band, const NearestField& proto, Work work) {
+void forEachBand(int rows, int rows_per_band, const NearestField& proto, int max_threads, Work work) {
   const int bands = (rows + rows_per_band - 1) / rows_per_band;
   std::atomic<int> next{0};
+  std::exception_ptr failure;
+  std::mutex failure_mutex;
   auto worker = [&] {
-    NearestField field = proto;
-    for (int b = next++; b < bands; b = next++) {
-      field.row0 = b * rows_per_band;
-      field.rows = std::min(rows_per_band, rows - field.row0);
-      work(field);
+    try {
+      NearestField field = proto;
+      for (int b = next++; b < bands; b = next++) {
+        field.row0 = b * rows_per_band;
+        field.rows = std::min(rows_per_band, rows - field.row0);
+        work(field);
+      }
+    } catch (...) {
+      next = bands;  // the other thread stops after its band
+      const std::lock_guard<std::mutex> lock(failure_mutex);
+      if (!failure) failure = std::current_exception();
     }
   };
-  const unsigned hw = std::thread::hardware_concurrency();
-  if (hw < 2 || bands < 2) {
-    worker();
-    return;
+  const int threads = max_threads > 0 ? max_threads : (std::thread::hardware_concurrency() >= 2 ? 2 : 1);
+  std::thread helper;
+  if (threads >= 2 && bands >= 2) {
+    try {
+      helper = std::thread(worker);
+    } catch (const std::system_error&) {
+      // no second thread: the calling thread does every band
+    }
   }
-  std::thread helper(worker);
   worker();
-  helper.join();
+  if (helper.joinable()) helper.join();
+  if (failure) std::rethrow_exception(failure);
 }
 
 // Stamps the segments' quads into the field (see track_builder.h).
@@ -344,7 +360,7 @@ double latticeNoise(double x, double y, double cell_m, int seed) {
   return (1 - b) * ((1 - a) * v00 + a * v10) + b * ((1 - a) * v01 + a * v11);
 }
 
-Track buildTrack(const TrackSpec& spec) {
+Track buildTrack(const TrackSpec& spec, int max_threads) {
   Track track;
   track.name_ = spec.name;
   track.description_ = spec.description;
@@ -399,7 +415,7 @@ Track buildTrack(const TrackSpec& spec) {
   // Samples in the blend zone; smoothed below because the nearest road point, and with it the
   // base height, jumps across medial axes (e.g. at the centre of a hairpin).
   std::vector<uint8_t> blend_mask(heights.size(), 0);
-  forEachBand(ny, kBandRows, field, [&](NearestField& f) {
+  forEachBand(ny, kBandRows, field, max_threads, [&](NearestField& f) {
     const int band = f.row0;
     stampSegments(line, spec.closed, reach, f);
     for (int j = band; j < band + f.rows; ++j)
@@ -478,7 +494,7 @@ Track buildTrack(const TrackSpec& spec) {
   field.y0 = y0 + 0.5 * h;
   track.surface_map_.assign(static_cast<size_t>(nx - 1) * (ny - 1),
                             static_cast<uint8_t>(terrain.off_road));
-  forEachBand(ny - 1, kBandRows, field, [&](NearestField& f) {
+  forEachBand(ny - 1, kBandRows, field, max_threads, [&](NearestField& f) {
     const int band = f.row0;
     stampSegments(line, spec.closed, flat_reach + h, f);
     for (int j = band; j < band + f.rows; ++j)

@@ -64,8 +64,9 @@ TEST(World, DirectRayTestMatchesBulletsHeightfieldRayTest) {
     tt.setOrigin(to);
     btCollisionObject* obj = world.terrainObjects()[k];
     btCollisionWorld::rayTestSingle(ft, tt, obj, obj->getCollisionShape(), obj->getWorldTransform(), cb);
-    // Rays that start below the surface: Bullet reports the back face, the wheel test does not
-    // (a wheel whose ray starts underground is lost either way); skip those.
+    // Rays that start below the surface: Bullet reports the face from underneath, the wheel
+    // test only downward crossings (a wheel ray starts inside the body, above the ground);
+    // skip those.
     if (from.z() < track.heightAt(x, y) + 0.01) continue;
     ++compared;
     ASSERT_EQ(direct.hit, cb.hasHit()) << "ray " << n;
@@ -75,4 +76,18 @@ TEST(World, DirectRayTestMatchesBulletsHeightfieldRayTest) {
   }
   EXPECT_GT(compared, 2500);
   EXPECT_GT(hits, 2000);
+}
+
+// A vertical ray exactly on a tile's last row or column of samples still finds the ground.
+TEST(World, DirectRayTestHitsOnTheTilesFarEdge) {
+  const tracks::Track track = tracks::loadTrack("race");
+  const tracks::HeightTile& t = track.tiles().front();
+  const double x_edge = t.origin_x_m + (t.nx - 1) * t.spacing_m, y_edge = t.origin_y_m + (t.ny - 1) * t.spacing_m;
+  const double x_mid = t.origin_x_m + 0.5 * (t.nx - 1) * t.spacing_m, y_mid = t.origin_y_m + 0.5 * (t.ny - 1) * t.spacing_m;
+  for (auto [x, y] : {std::pair{x_edge, y_mid}, std::pair{x_mid, y_edge}, std::pair{x_edge, y_edge}}) {
+    const double ground = track.heightAt(x, y);
+    const physics::TileRayHit hit = physics::rayTestTile(t, btVector3(x, y, ground + 1), btVector3(x, y, ground - 1));
+    ASSERT_TRUE(hit.hit) << x << " " << y;
+    EXPECT_NEAR(hit.point.z(), ground, 1e-6);
+  }
 }

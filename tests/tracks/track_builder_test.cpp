@@ -320,6 +320,16 @@ TEST(TrackBuilder, RoughnessIsDeterministicAndSeeded) {
     EXPECT_EQ(a.tiles()[k].height_m, b.tiles()[k].height_m);
 }
 
+// The height and surface bands are built on two threads by default; one thread gives the same
+// bytes (the bands write disjoint rows).
+TEST(TrackBuilder, OneThreadAndTwoBuildTheSameTrack) {
+  const TrackSpec spec = readTrackFile(std::string(ESPLAB_DATA_DIR) + "/tracks/race.json");
+  const Track one = buildTrack(spec, 1), two = buildTrack(spec, 2);
+  ASSERT_EQ(one.tiles().size(), two.tiles().size());
+  for (size_t k = 0; k < one.tiles().size(); ++k) EXPECT_EQ(one.tiles()[k].height_m, two.tiles()[k].height_m);
+  EXPECT_EQ(one.surface_map_, two.surface_map_);
+}
+
 TEST(TrackBuilder, SectorAndStartLinesCrossTheRoadPerpendicularly) {
   const Track& t = builtIn("race");
   ASSERT_EQ(t.sectors().size(), 2u);
