@@ -170,6 +170,12 @@ World::World(const tracks::Track& track, const WorldSettings& settings)
     btRigidBody::btRigidBodyConstructionInfo ci(settings_.cone_mass_kg, ms.get(), compound.get(),
                                                 inertia);
     ci.m_friction = 0.8;
+    // A knocked-over cone on tarmac scrapes to a stop within a few metres; without rolling
+    // resistance Bullet's cone rolls on indefinitely (and costs contact work every step).
+    ci.m_rollingFriction = 0.05;
+    ci.m_spinningFriction = 0.05;
+    ci.m_linearDamping = 0.1;
+    ci.m_angularDamping = 0.3;
     auto body = std::make_unique<btRigidBody>(ci);
     body->setActivationState(ISLAND_SLEEPING);
     dynamics_->addRigidBody(body.get(), kGroupCone, kGroupTerrain | kGroupChassis | kGroupCone);

@@ -228,26 +228,26 @@ TEST(Manoeuvres, JustPastTheLimitRaceModePassesWithAllConesWhereOffHitsOne) {
   EXPECT_TRUE(lane_race.results["pass"].get<bool>());
 }
 
-// Issue 5 (thesis table 2.5, direction): past the slalom's limit on dry asphalt (62-72 km/h
+// Issue 5 (thesis table 2.5, direction): past the slalom's limit on dry asphalt (60-74 km/h
 // against 52.5 km/h clean) the driver asks more than the tyres give. Without ESP the tail comes
-// round and the car spins in half of these runs; race mode brakes the outer front wheel against
-// the over-rotation and spins less often. (Cones fall in both: no ESP makes grip. Past the limit
-// single runs are chaotic, hence six speeds and a count.)
-TEST(Manoeuvres, SlalomPastTheLimitRaceModeSpinsLessOftenThanOff) {
+// round and the car spins in about half of these runs (7 of 15 when this was written); race
+// mode brakes the outer front wheel against the over-rotation and spins in none. Cones fall in
+// both: no ESP makes grip. Past the limit single runs are chaotic, hence 15 speeds and a count.
+TEST(Manoeuvres, SlalomPastTheLimitRaceModeSpinsFarLessOftenThanOff) {
   game::RunSettings s;
   s.manoeuvre = "slalom";
   s.mu = 1.0;
   s.telemetry_hz = 0;
   int off_spins = 0, race_spins = 0;
-  for (double v : {62.0, 64.0, 66.0, 68.0, 70.0, 72.0}) {
+  for (int v = 60; v <= 74; ++v) {
     s.speed_kmh = v;
     s.mode = "off";
     off_spins += game::runManoeuvre(s).spun;
     s.mode = "race";
     race_spins += game::runManoeuvre(s).spun;
   }
-  EXPECT_GE(off_spins, 3);
-  EXPECT_LT(race_spins, off_spins);
+  EXPECT_GE(off_spins, 4);
+  EXPECT_LE(3 * race_spins, off_spins);
 }
 
 // Slalom, 15 m pitch on μ 0.4: at 30 km/h the weave needs about 0.75 μ g, so all five cones
