@@ -57,6 +57,22 @@ TileRayHit rayTestTile(const tracks::HeightTile& t, const btVector3& from, const
   return out;
 }
 
+TileRayHit bulletRayTest(const btCollisionObject& object, const btVector3& from, const btVector3& to) {
+  btCollisionWorld::ClosestRayResultCallback cb(from, to);
+  btTransform ft, tt;
+  ft.setIdentity();
+  tt.setIdentity();
+  ft.setOrigin(from);
+  tt.setOrigin(to);
+  btCollisionWorld::rayTestSingle(ft, tt, const_cast<btCollisionObject*>(&object), object.getCollisionShape(),
+                                  object.getWorldTransform(), cb);
+  TileRayHit hit;
+  hit.hit = cb.hasHit();
+  hit.fraction = cb.m_closestHitFraction;
+  hit.point = cb.m_hitPointWorld;
+  return hit;
+}
+
 void* TerrainRaycaster::castRay(const btVector3& from, const btVector3& to,
                                 btVehicleRaycasterResult& result) {
   last_ = TerrainHit{};
@@ -68,19 +84,7 @@ void* TerrainRaycaster::castRay(const btVector3& from, const btVector3& to,
   // The wheel's ray is short and near vertical: a direct test of the few cells under it costs
   // a tenth of Bullet's generic ray test (which stays as the fallback for long rays).
   TileRayHit hit = rayTestTile(t, from, to);
-  if (!hit.handled) {
-    btCollisionWorld::ClosestRayResultCallback cb(from, to);
-    btTransform ft, tt;
-    ft.setIdentity();
-    tt.setIdentity();
-    ft.setOrigin(from);
-    tt.setOrigin(to);
-    btCollisionWorld::rayTestSingle(ft, tt, tiles_[k], tiles_[k]->getCollisionShape(),
-                                    tiles_[k]->getWorldTransform(), cb);
-    hit.hit = cb.hasHit();
-    hit.fraction = cb.m_closestHitFraction;
-    hit.point = cb.m_hitPointWorld;
-  }
+  if (!hit.handled) hit = bulletRayTest(*tiles_[k], from, to);
   if (!hit.hit) return nullptr;
   const btVector3& p = hit.point;
   const auto n = track_.normalAt(p.x(), p.y());

@@ -53,6 +53,8 @@ struct TileRayHit {
 };
 TileRayHit rayTestTile(const tracks::HeightTile& tile, const btVector3& from, const btVector3& to,
                        int max_cells = 64);
+// Bullet's own closest-hit ray test of one collision object (both faces count).
+TileRayHit bulletRayTest(const btCollisionObject& object, const btVector3& from, const btVector3& to);
 
 class TerrainRaycaster : public btVehicleRaycaster {
  public:

@@ -56,23 +56,16 @@ TEST(World, DirectRayTestMatchesBulletsHeightfieldRayTest) {
     const btVector3 from(x, y, z), to(x + tilt(rng), y + tilt(rng), z - drop(rng));
     const physics::TileRayHit direct = physics::rayTestTile(t, from, to);
     ASSERT_TRUE(direct.handled);
-    btCollisionWorld::ClosestRayResultCallback cb(from, to);
-    btTransform ft, tt;
-    ft.setIdentity();
-    tt.setIdentity();
-    ft.setOrigin(from);
-    tt.setOrigin(to);
-    btCollisionObject* obj = world.terrainObjects()[k];
-    btCollisionWorld::rayTestSingle(ft, tt, obj, obj->getCollisionShape(), obj->getWorldTransform(), cb);
+    const physics::TileRayHit bullet = physics::bulletRayTest(*world.terrainObjects()[k], from, to);
     // Rays that start below the surface: Bullet reports the face from underneath, the wheel
     // test only downward crossings (a wheel ray starts inside the body, above the ground);
     // skip those.
     if (from.z() < track.heightAt(x, y) + 0.01) continue;
     ++compared;
-    ASSERT_EQ(direct.hit, cb.hasHit()) << "ray " << n;
+    ASSERT_EQ(direct.hit, bullet.hit) << "ray " << n;
     if (!direct.hit) continue;
     ++hits;
-    EXPECT_NEAR(direct.fraction, cb.m_closestHitFraction, 1e-8) << "ray " << n;  // ~10 nm: rounding
+    EXPECT_NEAR(direct.fraction, bullet.fraction, 1e-8) << "ray " << n;  // ~10 nm: rounding
   }
   EXPECT_GT(compared, 2500);
   EXPECT_GT(hits, 2000);
@@ -90,4 +83,20 @@ TEST(World, DirectRayTestHitsOnTheTilesFarEdge) {
     ASSERT_TRUE(hit.hit) << x << " " << y;
     EXPECT_NEAR(hit.point.z(), ground, 1e-6);
   }
+}
+
+// A long slanted ray (its ground projection spans more than the direct test's 64 cells) goes
+// to Bullet's ray test instead, and still finds the ground.
+TEST(World, LongRayFallsBackToBulletsRayTest) {
+  const tracks::Track track = tracks::loadTrack("split-mu");
+  physics::World world(track);
+  const btVector3 from(400, -3, track.heightAt(400, -3) + 2), to(450, -3, track.heightAt(450, -3) - 2);
+  const tracks::HeightTile* tile = track.tileContaining(from.x(), from.y());
+  ASSERT_NE(tile, nullptr);
+  EXPECT_FALSE(physics::rayTestTile(*tile, from, to).handled);
+  btVehicleRaycaster::btVehicleRaycasterResult hit;
+  ASSERT_NE(world.raycaster().castRay(from, to, hit), nullptr);
+  EXPECT_NEAR(hit.m_hitPointInWorld.z(), track.heightAt(hit.m_hitPointInWorld.x(), hit.m_hitPointInWorld.y()), 1e-3);
+  EXPECT_GT(hit.m_distFraction, 0.0);
+  EXPECT_LT(hit.m_distFraction, 1.0);
 }
