@@ -23,7 +23,7 @@ void BM_Run(benchmark::State& state, const char* manoeuvre, const char* mode) {
   }
   state.counters["simulated_s"] = r.simulated_s;
   state.counters["setup_s"] = r.setup_s;
-  state.counters["realtime_factor"] = r.simulated_s / std::max(1e-9, r.wall_s - r.setup_s);
+  state.counters["realtime_factor"] = r.realtimeFactor();
   if (!r.completed) state.SkipWithError(r.failure.c_str());
 }
 BENCHMARK_CAPTURE(BM_Run, race_lap, "race", "race")->Unit(benchmark::kMillisecond)->Iterations(3);

@@ -29,9 +29,8 @@ void printResult(const RunResult& r) {
     if (it.value().is_object() || it.value().is_array()) continue;
     std::printf("  %-28s %s\n", it.key().c_str(), it.value().dump().c_str());
   }
-  const double loop_s = r.wall_s - r.setup_s;
-  std::printf("  simulated %.1f s in %.3f s wall (%.0fx real time) after %.3f s set-up\n", r.simulated_s, loop_s,
-              loop_s > 0 ? r.simulated_s / loop_s : 0.0, r.setup_s);
+  std::printf("  simulated %.1f s in %.3f s wall (%.0fx real time) after %.3f s set-up\n", r.simulated_s,
+              r.wall_s - r.setup_s, r.realtimeFactor(), r.setup_s);
 }
 }  // namespace
 

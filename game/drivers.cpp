@@ -92,15 +92,17 @@ double PathDriver::gap(int a, int b) const {
 
 int PathDriver::nearest(double x, double y) {
   const int n = int(path_.size());
+  auto dist2 = [&](int i) {  // squared: same nearest point, no square root
+    const double ex = path_[size_t(i)].x_m - x, ey = path_[size_t(i)].y_m - y;
+    return ex * ex + ey * ey;
+  };
   auto wholePath = [&] {
     double best_d = 1e18;
-    for (int i = 0; i < n; ++i) {
-      const double ex = path_[size_t(i)].x_m - x, ey = path_[size_t(i)].y_m - y;
-      if (ex * ex + ey * ey < best_d) {
-        best_d = ex * ex + ey * ey;
+    for (int i = 0; i < n; ++i)
+      if (dist2(i) < best_d) {
+        best_d = dist2(i);
         hint_ = i;
       }
-    }
     return hint_;
   };
   if (hint_ < 0) return wholePath();  // first call
@@ -118,8 +120,7 @@ int PathDriver::nearest(double x, double y) {
       i = (i % n + n) % n;
     else if (i < 0 || i >= n)
       continue;
-    const double ex = path_[size_t(i)].x_m - x, ey = path_[size_t(i)].y_m - y;
-    const double dd = ex * ex + ey * ey;  // squared: same nearest point, no square root
+    const double dd = dist2(i);
     if (dd < best_d) {
       best_d = dd;
       best = i;

@@ -90,11 +90,12 @@ class PathDriver : public Driver {
 
  private:
   int nearest(double x, double y);
+  // Distance from sample a to the next sample b along the path [m].
+  double gap(int a, int b) const;
   std::vector<PathPoint> path_;
   bool closed_;
   PathDriverSettings s_;
   double wheelbase_m_, steering_ratio_, max_road_wheel_rad_;
-  double gap(int a, int b) const;  // [m]
   int hint_ = -1;  // nearest sample at the last tick (-1: not yet searched)
   double steer_ = 0;
   double speed_integral_ = 0;

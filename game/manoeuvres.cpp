@@ -78,15 +78,14 @@ std::vector<PathPoint> straightPath(double x0, double x1, const std::function<do
   return p;
 }
 
-// Cone courses: lateral margin kept between the body and a lane limit or a cone [m]; how far
-// before and after a lane's cones the centre already keeps to the lane [m] (0: the body's ends
-// may reach over the gate while the car yaws into the next lane — keeping the whole body in the
-// lane's x range cost 4 km/h of pass speed, and the cones themselves judge the body); and the
+// Cone courses: lateral margin kept between the body and a lane limit or a cone [m]; and the
 // stretch either side of a slalom cone over which the centre keeps its clearance [m] (the 2 m
-// window is about half the body's length). The driver's preview through a cone course [s], and
-// at least [m]: shorter than on a road, the cones ask for precision at low speed.
+// window is about half the body's length). The centre keeps to a lane only between the lane's
+// first and last cones: the body's ends may reach over a gate while the car yaws into the next
+// lane (keeping the whole body inside the lane's x range cost 4 km/h of pass speed), and the
+// cones themselves judge the body. The driver's preview through a cone course [s], and at least
+// [m]: shorter than on a road, the cones ask for precision at low speed.
 constexpr double kLaneMargin_m = 0.10;
-constexpr double kLaneOverhang_m = 0.0;
 constexpr double kConeAlongside_m = 1.0;
 constexpr double kConePreview_s = 0.35;
 constexpr double kConeMinPreview_m = 3.0;
@@ -353,27 +352,26 @@ Plan planManoeuvre(const Context& c) {
     auto check = std::make_shared<CourseCheck>();
     if (lane) {
       const auto lanes = lanesFromCones(*c.track);
-      check->lanes = lanes;
       if (lanes.size() < 3) throw std::invalid_argument("lane-change needs a track with entry, side and exit lane cones");
+      check->lanes = lanes;
       course_start = lanes.front().x0;
       course_end = lanes.back().x1;
-      // The car's centre keeps the body (half its width, and a margin for the yaw of the body
-      // in the lane) inside each lane from a little before its first cone to a little after
-      // its last; between lanes it may use the space between the two lanes' limits.
+      // The car's centre keeps the body (half its width and a margin) inside each lane from its
+      // first cone to its last, and the first and last lane's before and after the course;
+      // between two lanes it may use the space between their limits.
       const double keep_in = 0.5 * c.car.width_m + kLaneMargin_m;
       path = corridorPath(0, 500, [lanes, keep_in](double x) -> std::array<double, 2> {
         auto limits = [&](const Lane& l) {
           const double play = std::max(0.0, l.half_width_m - keep_in);
           return std::array<double, 2>{l.y - play, l.y + play};
         };
-        if (x <= lanes.front().x1 + kLaneOverhang_m) return limits(lanes.front());
-        if (x >= lanes.back().x0 - kLaneOverhang_m) return limits(lanes.back());
-        for (size_t i = 0; i < lanes.size(); ++i) {
-          if (x >= lanes[i].x0 - kLaneOverhang_m && x <= lanes[i].x1 + kLaneOverhang_m) return limits(lanes[i]);
-          if (i + 1 < lanes.size() && x > lanes[i].x1 && x < lanes[i + 1].x0) {
-            const auto a = limits(lanes[i]), b = limits(lanes[i + 1]);
+        if (x <= lanes.front().x1) return limits(lanes.front());
+        for (size_t i = 1; i < lanes.size(); ++i) {
+          if (x < lanes[i].x0) {  // between lane i-1 and lane i
+            const auto a = limits(lanes[i - 1]), b = limits(lanes[i]);
             return {std::min(a[0], b[0]), std::max(a[1], b[1])};
           }
+          if (x <= lanes[i].x1) return limits(lanes[i]);
         }
         return limits(lanes.back());
       });
@@ -389,14 +387,13 @@ Plan planManoeuvre(const Context& c) {
       const double pitch = row[1]->x_m - row[0]->x_m;
       // Weave: the first cone on the left, the next on the right, … The centre keeps the body
       // clear of each cone while alongside it, holds the cones' line before the course and
-      // after it, and may swing up to a pitch to either side in between.
+      // after it, and in between may swing out as far as the road (and a pitch) allows.
       const double clear = 0.5 * c.car.width_m + kLaneMargin_m;
       // The swing between cones stays on the road (and within a pitch of the cones' line).
       const auto& road = c.track->centreLine().front();
       const double swing_left = std::max(clear, std::min(pitch, road.width_left_m - clear));
       const double swing_right = std::max(clear, std::min(pitch, road.width_right_m - clear));
-      path = corridorPath(0, 500, [row, clear, swing_left, swing_right](double x) -> std::array<double, 2> {
-        const double pitch = row[1]->x_m - row[0]->x_m;
+      path = corridorPath(0, 500, [row, pitch, clear, swing_left, swing_right](double x) -> std::array<double, 2> {
         const double run_in = row.front()->x_m - 1.5 * pitch, run_out = row.back()->x_m + 1.5 * pitch;
         if (x <= run_in || x >= run_out) return {row.front()->y_m - 0.2, row.front()->y_m + 0.2};
         for (size_t i = 0; i < row.size(); ++i) {
@@ -450,8 +447,9 @@ Plan planManoeuvre(const Context& c) {
       const std::vector<bool> hit = s.conesHitMask();
       for (size_t i = 0; i < hit.size() && i < track->cones().size(); ++i)
         if (hit[i]) {
-          const std::string& g = track->cones()[i].gate;
-          by_gate[g.empty() ? "cone" : g] = by_gate.value(g.empty() ? "cone" : g, 0) + 1;
+          const std::string& gate = track->cones()[i].gate;
+          const std::string key = gate.empty() ? "cone" : gate;
+          by_gate[key] = by_gate.value(key, 0) + 1;
         }
       r.results["cones_hit_by_gate"] = by_gate;
       // Through the course: past its last gate (the car may coast to a stop after it).

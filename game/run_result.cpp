@@ -60,11 +60,8 @@ nlohmann::json toJson(const RunResult& r) {
   j["car_hash"] = r.car_hash;
   j["mode_hash"] = r.mode_hash;
   j["state_hash"] = std::to_string(r.state_hash);
-  // realtime_factor: simulated time over the wall time of the simulation loop (set-up apart: a
-  // track is built once per process and shared by every run on it).
-  const double loop_s = r.wall_s - r.setup_s;
   j["timing"] = {{"wall_s", r.wall_s}, {"setup_s", r.setup_s}, {"simulated_s", r.simulated_s},
-                 {"realtime_factor", loop_s > 0 ? r.simulated_s / loop_s : 0.0}};
+                 {"realtime_factor", r.realtimeFactor()}};
   return j;
 }
 

@@ -73,13 +73,16 @@ struct RunResult {
   double wall_s = 0;             // wall-clock time of the run, set-up included [s]
   double setup_s = 0;            // of which loading and building the track, car and world [s]
   double simulated_s = 0;
+  // Simulated time over the loop's wall time (set-up apart: a track is built once per process
+  // and shared by every run on it) [-]; 0 before a run.
+  double realtimeFactor() const { return wall_s > setup_s ? simulated_s / (wall_s - setup_s) : 0.0; }
   std::string car_hash, mode_hash;  // FNV-1a of the car and mode files
   uint64_t state_hash = 0;       // final physics state hash
   std::vector<TelemetrySample> telemetry;
 };
 
 // The run as JSON: manoeuvre, track, mode, completed, spun, cones_hit, time_s, distance_m,
-// laps_s, metrics{…}, the manoeuvre's results, and timing{wall_s, simulated_s, realtime_factor}.
+// laps_s, metrics{…}, the manoeuvre's results, and timing{wall_s, setup_s, simulated_s, realtime_factor}.
 nlohmann::json toJson(const RunResult& r);
 
 }  // namespace game

@@ -2,12 +2,12 @@
 
 #include <algorithm>
 #include <atomic>
-#include <exception>
-#include <mutex>
-#include <system_error>
 #include <cmath>
 #include <cstdint>
+#include <exception>
+#include <mutex>
 #include <numbers>
+#include <system_error>
 #include <thread>
 
 #include "common/load_error.h"
