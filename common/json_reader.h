@@ -14,25 +14,54 @@
 #include <nlohmann/json.hpp>
 
 #include "common/load_error.h"
+#include "common/text_file.h"
 
 namespace esplab {
 
 using Json = nlohmann::json;
 
-// The whole file as text; throws LoadError(path, "", "cannot open file").
-inline std::string readTextFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw LoadError(path, "", "cannot open file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 // Parses JSON text; `file` names it in errors. Throws LoadError with the line/column of a
 // syntax error.
+// A key that appears twice in one object is an error naming its key path: nlohmann keeps the
+// last one silently, and a person who pasted a block twice would then tune the wrong value.
 inline Json parseJsonText(std::string_view text, const std::string& file) {
+  // One entry per open object or array: the keys seen so far and the key being read.
+  struct Open {
+    bool is_object;
+    std::set<std::string> keys;
+    std::string key;
+  };
+  std::vector<Open> open;
+  const auto keyPath = [&open](const std::string& last) {
+    std::string path;
+    for (const Open& o : open) {
+      if (&o == &open.back()) break;
+      path += o.is_object ? o.key + "." : std::string("[].");
+    }
+    return path + last;
+  };
+  const Json::parser_callback_t on_event = [&](int, Json::parse_event_t event, Json& parsed) {
+    switch (event) {
+      case Json::parse_event_t::object_start: open.push_back({true, {}, {}}); break;
+      case Json::parse_event_t::array_start: open.push_back({false, {}, {}}); break;
+      case Json::parse_event_t::object_end:
+      case Json::parse_event_t::array_end:
+        if (!open.empty()) open.pop_back();
+        break;
+      case Json::parse_event_t::key:
+        if (!open.empty()) {
+          const std::string key = parsed.get<std::string>();
+          if (!open.back().keys.insert(key).second)
+            throw LoadError(file, keyPath(key), "duplicate key (it appears twice in one object)");
+          open.back().key = key;
+        }
+        break;
+      case Json::parse_event_t::value: break;
+    }
+    return true;
+  };
   try {
-    return Json::parse(text);
+    return Json::parse(text, on_event);
   } catch (const Json::parse_error& e) {
     throw LoadError(file, "", std::string("invalid JSON: ") + e.what());
   } catch (const Json::out_of_range& e) {

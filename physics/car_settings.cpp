@@ -109,7 +109,11 @@ void readAero(JsonReader r, AeroSettings& a) {
 
 CarSettings loadCar(const std::string& name_or_path) {
   std::string path = name_or_path;
-  if (path.size() < 5 || path.substr(path.size() - 5) != ".json")
+  // A bare name ("porsche_997_carrera_s") is a built-in car; anything with a folder in it or a
+  // .json ending is a path, so `--car ./mycar` or a directory gets an error about that path.
+  const bool is_path = path.find('/') != std::string::npos ||
+                       (path.size() >= 5 && path.substr(path.size() - 5) == ".json");
+  if (!is_path)
     path = std::string(ESPLAB_DATA_DIR) + "/cars/" + name_or_path + ".json";
   return parseCar(esplab::readTextFile(path), path);
 }

@@ -109,7 +109,7 @@ struct CarSettings {
 };
 
 CarSettings defaultCar();
-// A name looks in data/cars/<name>.json; a path ending in .json loads that file.
+// A bare name looks in data/cars/<name>.json; a path (a "/" in it, or ending in .json) loads that file.
 // Throws esplab::LoadError naming file, key path and reason.
 CarSettings loadCar(const std::string& name_or_path);
 // The same from JSON text already in memory (loadCar reads the file and calls it); `file` names

@@ -500,6 +500,12 @@ std::vector<LinePoint> buildCentreLine(const TrackSpec& spec) {
     line = splinePoints(spec);
   }
   const double length = line.back().s_m;
+  if (!(length >= kMinCentreLineLength_m)) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "the centre line is %.1f m long; a track needs at least %.0f m",
+                  length, kMinCentreLineLength_m);
+    throw esplab::LoadError(spec.file, "centre_line", buf);
+  }
   const bool has_point_z =
       !spec.points.empty() && std::any_of(spec.points.begin(), spec.points.end(),
                                           [](const PointSpec& p) { return p.z_m.has_value(); });

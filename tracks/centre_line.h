@@ -16,6 +16,9 @@ std::vector<LinePoint> buildCentreLine(const TrackSpec& spec);
 // Longest centre line buildCentreLine accepts [m]: the longest real circuit (Nordschleife) is
 // 20.8 km; a longer line is a typo that would otherwise sample millions of points.
 constexpr double kMaxCentreLineLength_m = 50000;
+// Shortest centre line accepted [m]: twice the length of a car (4.4 m for the 997), so a car fits
+// on the road with room to move; anything shorter is a typo (a 3 m straight), not a test track.
+constexpr double kMinCentreLineLength_m = 10;
 
 // True if the polyline through `pts` (closed: including the segment back to the first point)
 // crosses itself; `a`, `b` receive the indices of the first points of two crossing segments.

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "common/load_error.h"
+#include "common/text_file.h"
 #include "tracks/centre_line.h"
 
 namespace tracks {
@@ -26,16 +27,12 @@ std::string lineName(int n) { return "line " + std::to_string(n); }
 }  // namespace
 
 TrackSpec importCircuitCsv(const std::string& path, const CsvImportSettings& settings) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) throw esplab::LoadError(path, "", "cannot open file");
-  std::stringstream text;
-  text << file.rdbuf();
-  return parseCircuitCsv(text.str(), path, settings);
+  return parseCircuitCsv(esplab::readTextFile(path), path, settings);
 }
 
 TrackSpec parseCircuitCsv(std::string_view csv, const std::string& path,
                           const CsvImportSettings& settings) {
-  std::istringstream in{std::string(csv)};
+  std::istringstream in{std::string(esplab::stripUtf8Bom(csv))};
   TrackSpec spec;
   spec.file = path;
   spec.name = std::filesystem::path(path).stem().string();
@@ -69,7 +66,8 @@ TrackSpec parseCircuitCsv(std::string_view csv, const std::string& path,
       if (cell.empty() || ec != std::errc() || ptr != last || !std::isfinite(v))
         throw esplab::LoadError(
             path, lineName(line_no),
-            "field " + std::to_string(field) + " ('" + cell + "') is not a number");
+            "field " + std::to_string(field) + " (" + esplab::quoteForError(cell) +
+                ") is not a number");
       values.push_back(v);
       if (comma == std::string::npos) break;
       start = comma + 1;

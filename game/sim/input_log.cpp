@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "common/load_error.h"
+#include "common/text_file.h"
 
 namespace game {
 
@@ -294,15 +295,11 @@ std::string inputLogText(const InputLog& log) {
 }
 
 InputLog parseInputLog(std::string_view text, const std::string& file) {
-  return Parser(text, file).parse();
+  return Parser(esplab::stripUtf8Bom(text), file).parse();
 }
 
 InputLog readInputLog(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw esplab::LoadError(path, "", "cannot open input log");
-  const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-  if (in.bad()) throw esplab::LoadError(path, "", "cannot read input log");
-  return parseInputLog(text, path);
+  return parseInputLog(esplab::readTextFile(path), path);
 }
 
 std::string inputLogMismatch(const InputLogHeader& log, const InputLogHeader& run) {

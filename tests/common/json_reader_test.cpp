@@ -1,5 +1,8 @@
 #include "common/json_reader.h"
 
+#include <filesystem>
+#include <fstream>
+
 #include <gtest/gtest.h>
 
 using esplab::Json;
@@ -71,6 +74,46 @@ TEST(JsonReader, UnreadableFileIsALoadError) {
     FAIL() << "expected a LoadError";
   } catch (const LoadError& e) {
     EXPECT_EQ(e.file(), "/nonexistent/esplab.json");
-    EXPECT_EQ(e.reason(), "cannot open file");
+    EXPECT_EQ(e.reason(), "cannot open file: No such file or directory");
   }
+}
+
+// nlohmann keeps the last of two equal keys silently; a pasted block must not win unnoticed.
+TEST(JsonText, DuplicateKeyIsAnErrorNamingItsPath) {
+  try {
+    esplab::parseJsonText(R"({"engine": {"rpm": 1, "torque": 2, "rpm": 3}})", "car.json");
+    FAIL() << "duplicate key accepted";
+  } catch (const esplab::LoadError& e) {
+    EXPECT_NE(std::string(e.what()).find("car.json"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("engine.rpm"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("duplicate key"), std::string::npos) << e.what();
+  }
+  // The same key in two different objects (array elements, siblings) is fine.
+  EXPECT_NO_THROW(esplab::parseJsonText(R"({"a": [{"x": 1}, {"x": 2}], "b": {"x": 3}})", "f"));
+}
+
+TEST(TextFile, ReasonsNameWhatIsWrong) {
+  const auto dir = std::filesystem::temp_directory_path() / "esplab_text_file_test";
+  std::filesystem::create_directories(dir);
+  const auto reason = [](const std::string& path) {
+    try {
+      esplab::readTextFile(path);
+    } catch (const esplab::LoadError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(reason(dir.string()).find("is a directory"), std::string::npos);
+  EXPECT_NE(reason((dir / "missing.json").string()).find("No such file or directory"),
+            std::string::npos);
+  std::ofstream(dir / "ok.txt") << "abc";
+  EXPECT_EQ(esplab::readTextFile((dir / "ok.txt").string()), "abc");
+}
+
+TEST(TextFile, ByteOrderMarkAndShortQuotes) {
+  EXPECT_EQ(esplab::stripUtf8Bom("\xEF\xBB\xBFx,y"), "x,y");
+  EXPECT_EQ(esplab::stripUtf8Bom("x,y"), "x,y");
+  EXPECT_EQ(esplab::quoteForError("abc"), "'abc'");
+  const std::string q = esplab::quoteForError(std::string(1000, 'a'), 10);
+  EXPECT_EQ(q, "'aaaaaaaaaa…' (1000 bytes)");
 }

@@ -8,6 +8,7 @@
 #include <numbers>
 
 #include "common/load_error.h"
+#include "common/text_file.h"
 #include "test_util.h"
 #include "tracks/projector.h"
 
@@ -142,3 +143,33 @@ TEST(CsvImport, RepeatedFirstPointClosesTheLoop) {
 
 }  // namespace
 }  // namespace tracks
+
+// Windows editors write CRLF line ends and a UTF-8 byte-order mark; neither is part of the data.
+TEST(CsvImport, CrlfAndByteOrderMarkParseLikeThePlainFile) {
+  const std::string plain = esplab::readTextFile(std::string(ESPLAB_TEST_DATA_DIR) + "/bad/circuit_good.csv");
+  std::string crlf;
+  for (char ch : plain) crlf += ch == '\n' ? std::string("\r\n") : std::string(1, ch);
+  const std::string bom = "\xEF\xBB\xBF" + plain;
+  const tracks::TrackSpec a = tracks::parseCircuitCsv(plain, "plain.csv");
+  for (const std::string& text : {crlf, bom}) {
+    const tracks::TrackSpec b = tracks::parseCircuitCsv(text, "variant.csv");
+    ASSERT_EQ(b.points.size(), a.points.size());
+    for (size_t i = 0; i < a.points.size(); ++i) {
+      EXPECT_EQ(b.points[i].x_m, a.points[i].x_m);
+      EXPECT_EQ(b.points[i].y_m, a.points[i].y_m);
+      EXPECT_EQ(b.points[i].width_left_m, a.points[i].width_left_m);
+    }
+  }
+}
+
+// A cell of a million digits is quoted in the message in short, not echoed whole.
+TEST(CsvImport, HugeCellIsQuotedShort) {
+  const std::string text = "# x\n" + std::string(1000000, '9') + ",0,6,6\n";
+  try {
+    tracks::parseCircuitCsv(text, "huge.csv");
+    FAIL() << "a 1e6-digit number was accepted";
+  } catch (const esplab::LoadError& e) {
+    EXPECT_LT(std::string(e.what()).size(), 200u);
+    EXPECT_NE(std::string(e.what()).find("1000000 bytes"), std::string::npos) << e.what();
+  }
+}

@@ -10,44 +10,22 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "tests/game/cli/cli_runner.h"
+
 namespace {
 
-struct Outcome {
-  int code = -1;
-  std::string out;  // stdout
-  std::string all;  // with stderr
-};
+using cli_test::esplab;
+using cli_test::Outcome;
 
-Outcome esplab(const std::string& args, const std::string& env = "", bool with_stderr = true) {
-  const std::string cmd = env + " " + std::string(ESPLAB_BINARY_DIR) + "/esplab " + args +
-                          (with_stderr ? " 2>&1" : " 2>/dev/null");
-  Outcome o;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return o;
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) o.all.append(buf, n);
-  const int status = pclose(p);
-  o.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  o.out = o.all;
-  return o;
-}
-
-std::filesystem::path tempDir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("esplab_cli_capture_" + name + "_" + std::to_string(::getpid()));
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
-}
+std::filesystem::path tempDir(const std::string& name) { return cli_test::tempDir("capture_" + name); }
 
 // The quick run: an ABS stop on μ 0.4 (7.7 s simulated, a fraction of a second of wall time).
 const std::string kStop = "capture -m brake --mu 0.4 --size 320x180 --msaa 1 ";
 
 void expectBadInput(const std::string& args, const std::string& names) {
   const Outcome o = esplab(args);
-  EXPECT_EQ(o.code, 2) << args << "\n" << o.all;
-  EXPECT_NE(o.all.find(names), std::string::npos) << args << "\n" << o.all;
+  EXPECT_EQ(o.code, 2) << args << "\n" << o.output;
+  EXPECT_NE(o.output.find(names), std::string::npos) << args << "\n" << o.output;
 }
 
 TEST(CliCapture, BadOptionsExitTwoNamingTheOption) {
@@ -70,17 +48,17 @@ TEST(CliCapture, NoEglDisplayExitsTwoWithTheRenderersMessage) {
   const auto dir = tempDir("noegl");
   const Outcome o = esplab(kStop + "--at 0.5s --out " + (dir / "x.png").string(),
                            "__EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent.json");
-  EXPECT_EQ(o.code, 2) << o.all;
-  EXPECT_NE(o.all.find("no EGL display"), std::string::npos) << o.all;
+  EXPECT_EQ(o.code, 2) << o.output;
+  EXPECT_NE(o.output.find("no EGL display"), std::string::npos) << o.output;
   EXPECT_FALSE(std::filesystem::exists(dir / "x.png"));
 }
 
 TEST(CliCapture, AStillIsWrittenAndItsJsonCarriesRunAndCapture) {
   const auto png = tempDir("still") / "stop.png";
   const Outcome o = esplab(kStop + "--at 0.5s --out " + png.string() + " --json -", "", false);
-  ASSERT_EQ(o.code, 0) << o.all;
+  ASSERT_EQ(o.code, 0) << o.output;
   EXPECT_GT(std::filesystem::file_size(png), 1000u);
-  const auto j = nlohmann::json::parse(o.out);
+  const auto j = nlohmann::json::parse(o.output);
   EXPECT_EQ(j["frames_written"], 1);
   EXPECT_TRUE(j["video"].is_null());
   EXPECT_GT(j["render_fps"].get<double>(), 0);

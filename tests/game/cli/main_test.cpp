@@ -13,44 +13,12 @@
 #include <nlohmann/json.hpp>
 
 #include "physics/car_settings.h"
+#include "tests/game/cli/cli_runner.h"
 
 namespace {
-struct Outcome {
-  int code = -1;
-  std::string output;  // stdout and stderr together
-};
-
-Outcome esplab(const std::string& args) {
-  const std::string cmd = std::string(ESPLAB_BINARY_DIR) + "/esplab " + args + " 2>&1";
-  Outcome o;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return o;
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) o.output.append(buf, n);
-  const int status = pclose(p);
-  o.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return o;
-}
-
-// `esplab run` stores every run in the lap book: point the default at a private folder before any
-// test starts the binary, so no test writes to the user's own lap book (tests that look at the
-// book pass --db themselves).
-const bool kPrivateLapBook = [] {
-  const auto dir =
-      std::filesystem::temp_directory_path() / ("esplab_cli_xdg_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  return ::setenv("XDG_DATA_HOME", dir.c_str(), 1) == 0;
-}();
-
-// A fresh folder per test and process, so parallel ctest runs do not share files.
-std::filesystem::path tempDir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("esplab_cli_" + name + "_" + std::to_string(::getpid()));
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
-}
+using cli_test::esplab;
+using cli_test::Outcome;
+using cli_test::tempDir;
 
 // A --json destination no one can write, root included: its folder is a regular file.
 std::string unwritableJsonPath(const std::string& name) {
