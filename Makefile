@@ -17,7 +17,7 @@ FUZZ_BUILD ?= build-fuzz
 FUZZ_S ?= 60
 FUZZ_TARGETS := car mode track circuit_csv input_log
 
-.PHONY: deps build test test-sanitize run bench clean fuzz-deps fuzz fuzz-ci
+.PHONY: deps build test test-sanitize run bench clean fuzz-deps fuzz fuzz-ci soak
 
 deps:
 	@missing=$$(for p in $(DEB_PACKAGES); do \
@@ -66,6 +66,11 @@ fuzz: fuzz-deps
 	cmake -S . -B $(FUZZ_BUILD) -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo -DESPLAB_FUZZ=ON
 	cmake --build $(FUZZ_BUILD) -j $(JOBS)
 	FUZZ_S=$(FUZZ_S) fuzz/run $(FUZZ_BUILD) $(FUZZ_TARGETS)
+
+# A 50-lap race stint in one world (tests/game/manoeuvres/race_stint_test.cpp; the suite runs 6).
+SOAK_LAPS ?= 50
+soak: build
+	ESPLAB_SOAK_LAPS=$(SOAK_LAPS) ./$(BUILD)/tests/game_manoeuvres_tests --gtest_filter='RaceStint.*'
 
 # The short pass CI runs.
 fuzz-ci:

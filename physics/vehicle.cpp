@@ -454,6 +454,9 @@ std::string Vehicle::health() const {
   if (!world_.track().tileContaining(p.x(), p.y())) return "drove off the edge of the terrain";
   const double ground = world_.track().heightAt(p.x(), p.y());
   if (p.z() < ground - 0.3) return "car fell through the ground";
+  // The body's up axis pointing below the horizon: the car is on its side past 90° or on its
+  // roof. A raycast vehicle cannot drive on from there, so the run ends with that reason.
+  if (c->getWorldTransform().getBasis().getColumn(2).z() < 0) return "rolled over";
   return "";
 }
 
