@@ -364,6 +364,7 @@ std::vector<RunSpec> buildMatrix(const CompareSettings& settings) {
   std::set<std::string> ids;
   auto add = [&](RunSpec spec) {
     spec.settings.telemetry_hz = hz;
+    spec.settings.wall_limit_s = settings.wall_limit_s;
     if (settings.quick) spec.settings.laps = 1;
     std::string id = spec.id;
     for (int k = 2; ids.count(id); ++k) id = spec.id + "-" + std::to_string(k);

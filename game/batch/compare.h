@@ -45,6 +45,9 @@ struct CompareSettings {
   bool quick = false;                   // tests: 20 Hz telemetry, 1 race lap
   bool progress = true;                 // progress on stderr (bar on a terminal, lines otherwise)
   bool print_tables = true;             // the per-manoeuvre tables on `out`
+  // Per-run watchdog [s of wall time]: a run past it fails with a reason and the batch goes on.
+  // A race lap takes about 1 s here and the longest run (a limit search) under a minute.
+  double wall_limit_s = 600;
 };
 
 

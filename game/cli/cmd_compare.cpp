@@ -67,6 +67,9 @@ void addCompareCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--resume", s->resume_dir, "finish the batch in this output folder, skipping runs already done");
   cmd->add_option("--db", s->db_path, "lap book (default: $XDG_DATA_HOME/esplab/laps.sqlite)");
   cmd->add_flag("--no-lap-book", *no_lap_book, "do not store the runs in the lap book");
+  cmd->add_option("--wall-limit-s", s->wall_limit_s,
+                  "watchdog per run [s of wall time]: a run past it fails with a reason, the batch goes on")
+      ->check(CLI::Range(1.0, 1e6));
   cmd->add_option("--telemetry-hz", s->telemetry_hz, "telemetry rate [Hz]; 0 = no telemetry, .mat files or plots")
       ->check(CLI::Range(0.0, 1000.0));
   cmd->add_flag("--no-plots", *no_plots, "skip the PNG/SVG plots");

@@ -61,6 +61,9 @@ void addRunCommand(CLI::App& app, int& exit_code) {
   cmd->add_flag("--find-max-speed", rs->find_max_speed, "lane-change, slalom: search the highest passing entry speed (to 0.25 km/h)");
   cmd->add_option("--telemetry", *telemetry, "Write telemetry CSV to FILE");
   cmd->add_option("--telemetry-hz", rs->telemetry_hz, "Telemetry rate")->check(CLI::Range(1.0, 1000.0));
+  cmd->add_option("--wall-limit-s", rs->wall_limit_s,
+                  "watchdog: stop the run after this many seconds of wall time (0 = none)")
+      ->check(CLI::Range(0.0, 1e6));
   cmd->add_option("--json", *json, "Write the result as JSON to FILE ('-' for stdout)");
   cmd->add_option("--replay", rs->replay_path, "Replay an input log (CSV from --record-inputs)");
   cmd->add_option("--record-inputs", rs->record_inputs_path, "Write the driver's inputs to FILE (CSV)");

@@ -26,6 +26,10 @@ struct RunSettings {
   std::string record_inputs_path; // write the driver's inputs (tick, steer, throttle, brake, clutch, gear)
   bool force_replay = false;      // replay a log recorded for another manoeuvre, track, car or mode
   double step_s = 0.001;          // physics step [s]
+  // Watchdog: stop a run that has taken this much wall time [s] (0 = no limit), with a failure
+  // saying so. The simulated-time limit is the manoeuvre's own (maxTime_s); this one catches a
+  // run that crawls, e.g. hundreds of knocked cones in contact at once.
+  double wall_limit_s = 0;
 };
 
 // Runs one manoeuvre, building tracks through `library` (shared by every run of a process).

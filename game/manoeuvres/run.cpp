@@ -2,6 +2,7 @@
 // simulation with its driver (or a replayed log) until it is done, and collect the result.
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <stdexcept>
 
@@ -100,7 +101,21 @@ RunResult runOnce(const ManoeuvreInfo& info, const RunSettings& rs, TrackLibrary
   const double max_time_s = manoeuvre->maxTime_s(c);
   const long long max_ticks = replay ? (long long)replay->size() : std::llround(max_time_s / rs.step_s);
   bool timed_out = true;
+  const auto sim_start = std::chrono::steady_clock::now();
+  std::string watchdog;
   for (long long n = 0; n < max_ticks; ++n) {
+    // Reading the clock every 1024 ticks (about 1 s simulated) costs nothing measurable.
+    if (rs.wall_limit_s > 0 && (n & 1023) == 1023 &&
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - sim_start).count() >
+            rs.wall_limit_s) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf,
+                    "watchdog: stopped after %.0f s of wall time at %.1f s simulated (wall limit)",
+                    rs.wall_limit_s, sim.time_s());
+      watchdog = buf;
+      timed_out = false;
+      break;
+    }
     const input::DriverCommand cmd = driver.command(sim.view());
     if (!sim.step(cmd)) {
       if (hooks.after_tick) hooks.after_tick(sim);  // the last tick (the failure) is seen too
@@ -116,6 +131,7 @@ RunResult runOnce(const ManoeuvreInfo& info, const RunSettings& rs, TrackLibrary
   }
   if (replay) timed_out = false;
   sim.fillResult(r);
+  if (!watchdog.empty() && r.failure.empty()) r.failure = watchdog;
   if (timed_out && r.failure.empty())
     r.failure = "did not finish within " + std::to_string(int(max_time_s)) + " s";
   manoeuvre->finish(sim, r);

@@ -377,3 +377,30 @@ TEST(Compare, Fmvss126PathPlotDrawsItsPad) {
 
 }  // namespace
 }  // namespace game
+
+namespace game {
+namespace {
+
+// The per-run watchdog in a batch (issue 15): runs past their wall-time limit fail with the
+// watchdog's reason in results.json, and the batch still finishes every run. 1 ms stops each
+// brake stop at its first check, 1.023 s into a 7.7 s stop.
+TEST(CompareReal, WatchdogFailsSlowRunsAndTheBatchGoesOn) {
+  TrackLibrary library;
+  const fs::path dir = freshDir("watchdog");
+  CompareSettings s = smallSettings(dir);
+  s.quick = true;
+  s.plots = false;
+  s.lap_book = false;
+  s.wall_limit_s = 1e-3;
+  std::ostringstream out, err;
+  const CompareSummary r = runCompare(s, library, runManoeuvre, out, err);
+  EXPECT_EQ(r.runs, 6);
+  EXPECT_EQ(r.failed, 6);
+  const nlohmann::json j = nlohmann::json::parse(slurp(dir / "results.json"));
+  ASSERT_EQ(j.size(), 6u);
+  for (const auto& run : j)
+    EXPECT_EQ(run.value("failure", "").rfind("watchdog:", 0), 0u) << run.dump();
+}
+
+}  // namespace
+}  // namespace game

@@ -342,3 +342,19 @@ TEST(Manoeuvres, RaceModeCostsACarefulDriverNothingAndSavesAnAggressiveOneTime) 
     EXPECT_LT(race, abs_tcs) << "aggressiveness " << a;
   }
 }
+
+// The per-run watchdog (issue 15): a run past its wall-time limit stops with a failure that
+// says so, instead of holding a batch. A 1 ms limit stops a race lap at the first check
+// (1024 ticks), whatever the machine's speed.
+TEST(Watchdog, WallLimitStopsTheRunWithAReason) {
+  game::TrackLibrary library;
+  game::RunSettings s;
+  s.manoeuvre = "race";
+  s.mode = "race";
+  s.telemetry_hz = 0;
+  s.wall_limit_s = 1e-3;
+  const game::RunResult r = game::runManoeuvre(s, library);
+  EXPECT_FALSE(r.completed);
+  EXPECT_EQ(r.failure.rfind("watchdog: stopped after", 0), 0u) << r.failure;
+  EXPECT_NEAR(r.simulated_s, 1.023, 0.002) << "stopped at the first check";
+}
