@@ -487,7 +487,11 @@ CompareSummary runCompare(const CompareSettings& settings, TrackLibrary& library
   std::vector<char> write_failed(matrix.size(), 0);  // per run: its files or lap-book row could not be written
   std::mutex book_mutex;
 
-  auto stopRequested = [&] { return stop && stop->load(); };
+  // A full disk stops the batch like Ctrl-C: no run started after it could be saved, and the
+  // runs saved so far are complete files that --resume picks up.
+  std::atomic<bool> out_of_space{false};
+  std::string out_of_space_error;
+  auto stopRequested = [&] { return (stop && stop->load()) || out_of_space.load(); };
   auto worker = [&] {
     for (;;) {
       // `running` covers the whole claim-run-report cycle, so running == 0 with nothing in
@@ -550,6 +554,9 @@ CompareSummary runCompare(const CompareSettings& settings, TrackLibrary& library
           if (r.mode.empty()) r.mode = rec.spec.settings.mode;
           book->record(r, "compare");
         }
+      } catch (const esplab::WriteError& e) {
+        write_error = rec.spec.id + ": " + e.what();
+        if (e.outOfSpace() && !out_of_space.exchange(true)) out_of_space_error = e.what();
       } catch (const std::exception& e) {
         write_error = rec.spec.id + ": " + e.what();
       }
@@ -646,6 +653,16 @@ CompareSummary runCompare(const CompareSettings& settings, TrackLibrary& library
     summary.run_wall_s += records[i].timing.value("wall_s", 0.0);
   }
   const int done_count = int(std::count(done.begin(), done.end(), 1));
+  if (out_of_space.load()) {
+    summary.out_of_space = true;
+    summary.wall_s = std::chrono::duration<double>(Clock::now() - batch_start).count();
+    int saved = 0;
+    for (size_t i = 0; i < records.size(); ++i) saved += done[i] && !write_failed[i];
+    err << "esplab compare: " << out_of_space_error << "\nesplab compare: stopped: " << saved
+        << " of " << summary.runs << " runs are saved; free space, then finish with: esplab "
+        << "compare --resume " << summary.out_dir << "\n";
+    return summary;
+  }
   if (done_count < summary.runs) {
     summary.interrupted = true;
     summary.wall_s = std::chrono::duration<double>(Clock::now() - batch_start).count();

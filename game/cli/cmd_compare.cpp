@@ -92,7 +92,9 @@ void addCompareCommand(CLI::App& app, int& exit_code) {
       exit_code = 2;
       return;
     }
-    if (summary.interrupted) {
+    if (summary.out_of_space) {
+      exit_code = 2;  // the output place is unusable, as an unwritable --out is
+    } else if (summary.interrupted) {
       exit_code = 130;  // the shell's code for "stopped by SIGINT"
     } else {
       exit_code = summary.failed > 0 ? 1 : 0;

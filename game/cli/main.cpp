@@ -5,6 +5,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "common/atomic_file.h"
 #include "common/load_error.h"
 #include "game/cli/commands.h"
 #include "game/cli/json_output.h"
@@ -35,6 +36,9 @@ int main(int argc, char** argv) {
     std::cerr << "esplab: " << e.what() << "\n";
     return 2;
   } catch (const render::RenderError& e) {  // no EGL display, no font, an unwritable frame
+    std::cerr << "esplab: " << e.what() << "\n";
+    return 2;
+  } catch (const esplab::WriteError& e) {  // an output file that cannot be written (disk full)
     std::cerr << "esplab: " << e.what() << "\n";
     return 2;
   } catch (const std::invalid_argument& e) {  // a bad name or a bad combination of options

@@ -37,6 +37,7 @@ struct CompareSummary {
   int resumed = 0;           // taken from the resume folder
   int failed = 0;            // threw or ended with completed = false
   bool interrupted = false;  // SIGINT/SIGTERM: stopped early, resume with --resume out_dir
+  bool out_of_space = false; // the disk filled: stopped early, resume with --resume out_dir
   double simulated_s = 0;    // of the runs executed now [s]
   double run_wall_s = 0;     // sum of those runs' wall times [s]
   double wall_s = 0;         // of the whole batch, plots included [s]

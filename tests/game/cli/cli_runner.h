@@ -33,6 +33,21 @@ inline Outcome esplab(const std::string& args, const std::string& env = "",
   return o;
 }
 
+// Any shell command line (for `timeout`, `unshare`, pipes); same Outcome.
+inline Outcome shell(const std::string& command) {
+  Outcome o;
+  FILE* p = popen((command + " 2>&1").c_str(), "r");
+  if (!p) return o;
+  char buf[4096];
+  size_t n;
+  while ((n = fread(buf, 1, sizeof buf, p)) > 0) o.output.append(buf, n);
+  const int status = pclose(p);
+  o.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return o;
+}
+
+inline std::string binary() { return std::string(ESPLAB_BINARY_DIR) + "/esplab"; }
+
 // `esplab run` stores every run in the lap book: point the default at a private folder before any
 // test starts the binary, so no test writes to the user's own lap book (tests that look at the
 // book pass --db themselves).

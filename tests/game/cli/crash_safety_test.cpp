@@ -1,0 +1,122 @@
+// Batches that lose nothing (issue 15). `esplab compare` killed with SIGKILL at several moments
+// and resumed each time ends with the same results.json, byte for byte, as a batch that ran
+// through; a disk that fills mid-batch stops it with exit 2 and the reason, keeps every run
+// saved so far complete, leaves no temporary files, and --resume finishes it the same way.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "tests/game/cli/cli_runner.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using cli_test::esplab;
+using cli_test::Outcome;
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// Small but not instant: 6 brake stops, 6 accelerations and 3 skid-pad laps with telemetry,
+// .mat files and plots, one job, so a kill lands in runs, in plots and between files.
+const std::string kBatch = "compare --manoeuvres brake,accel,skidpad --quick --jobs 1 -q --no-lap-book";
+
+std::vector<fs::path> temporaries(const fs::path& dir) {
+  std::vector<fs::path> found;
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    if (e.path().filename().string().find(".tmp.") != std::string::npos) found.push_back(e.path());
+  return found;
+}
+
+// Every run marker a killed batch left is whole JSON: atomic writes never leave half a file.
+void expectWholeMarkers(const fs::path& dir) {
+  if (!fs::exists(dir / "runs")) return;
+  for (const auto& e : fs::directory_iterator(dir / "runs")) {
+    if (e.path().extension() != ".json") continue;
+    EXPECT_FALSE(nlohmann::json::parse(slurp(e.path()), nullptr, false).is_discarded())
+        << e.path() << " is truncated";
+  }
+}
+
+const std::string& uninterruptedResults() {
+  static const std::string results = [] {
+    const fs::path dir = cli_test::tempDir("crash_reference");
+    const Outcome o = esplab(kBatch + " --out " + (dir / "out").string());
+    EXPECT_EQ(o.code, 0) << o.output;
+    return slurp(dir / "out" / "results.json");
+  }();
+  return results;
+}
+
+TEST(CrashSafety, KilledAndResumedBatchEqualsAnUninterruptedOne) {
+  const std::string& reference = uninterruptedResults();
+  ASSERT_FALSE(reference.empty());
+  const fs::path out = cli_test::tempDir("crash_killed") / "out";
+  // Kill moments [s]: early in the first runs, then deeper into each resumed batch.
+  const std::vector<double> kill_after_s = {0.4, 0.9, 0.6, 1.3};
+  bool first = true;
+  int killed = 0;
+  for (double t : kill_after_s) {
+    const std::string args = first ? kBatch + " --out " + out.string()
+                                   : kBatch + " --resume " + out.string();
+    first = !fs::exists(out);
+    const Outcome o = cli_test::shell("timeout -s KILL " + std::to_string(t) + " " +
+                                      cli_test::binary() + " " + args);
+    if (o.code == 137) ++killed;  // 128 + SIGKILL
+    if (fs::exists(out)) expectWholeMarkers(out);
+  }
+  EXPECT_GE(killed, 2) << "the batch finished before most kills: the test would prove little";
+  const Outcome last = esplab(kBatch + " --resume " + out.string());
+  ASSERT_EQ(last.code, 0) << last.output;
+  EXPECT_EQ(slurp(out / "results.json"), reference) << "results.json differs after kills";
+  EXPECT_TRUE(temporaries(out).empty()) << temporaries(out).front();
+}
+
+// A 200 kB tmpfs in a private mount namespace (unshare: no root needed, nothing left mounted):
+// three brake stops' telemetry fit, the fourth does not.
+TEST(CrashSafety, FullDiskStopsWithExit2AndResumeFinishes) {
+  const fs::path base = cli_test::tempDir("disk_full");
+  const fs::path tiny = base / "tiny", copy = base / "copy";
+  fs::create_directories(tiny);
+  fs::create_directories(copy);
+  const Outcome probe = cli_test::shell("unshare -rm sh -c 'mount -t tmpfs -o size=4k tmpfs " +
+                                        tiny.string() + "'");
+  if (probe.code != 0)
+    GTEST_SKIP() << "cannot mount a tmpfs in a user namespace here: " << probe.output;
+  const std::string batch = "compare --manoeuvres brake --quick --no-plots --jobs 1 -q --no-lap-book";
+  // Inside the namespace: run, report the exit code and any temporaries, copy what was saved
+  // out before the mount goes away with the shell.
+  const Outcome o = cli_test::shell(
+      "unshare -rm sh -c 'mount -t tmpfs -o size=200k tmpfs " + tiny.string() + " && " +
+      cli_test::binary() + " " + batch + " --out " + (tiny / "out").string() +
+      "; echo \"exit=$?\"; find " + tiny.string() + " -name \"*.tmp.*\" | sed s/^/temporary:/; cp -r " +
+      (tiny / "out").string() + " " + copy.string() + "/'");
+  EXPECT_NE(o.output.find("exit=2"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("No space left on device"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("compare --resume"), std::string::npos) << o.output;
+  EXPECT_EQ(o.output.find("temporary:"), std::string::npos) << o.output;
+  const fs::path saved = copy / "out";
+  expectWholeMarkers(saved);
+  int markers = 0;
+  for (const auto& e : fs::directory_iterator(saved / "runs")) markers += e.path().extension() == ".json";
+  EXPECT_GT(markers, 0) << "nothing was saved before the disk filled";
+  EXPECT_LT(markers, 6) << "the disk never filled: the test would prove nothing";
+
+  const Outcome resumed = esplab(batch + " --resume " + saved.string());
+  ASSERT_EQ(resumed.code, 0) << resumed.output;
+  const fs::path fresh = base / "fresh";
+  ASSERT_EQ(esplab(batch + " --out " + fresh.string()).code, 0);
+  EXPECT_EQ(slurp(saved / "results.json"), slurp(fresh / "results.json"));
+}
+
+}  // namespace
