@@ -3,7 +3,12 @@ add_library(esplab_fmvss126 STATIC fmvss126.cpp)
 target_include_directories(esplab_fmvss126 PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(esplab_fmvss126 PUBLIC esplab_common PRIVATE esplab_warnings)
 
+# The quasi-steady-state lap bound: pure functions of a line and an envelope, no Bullet either.
+add_library(esplab_qss STATIC qss_lap.cpp)
+target_include_directories(esplab_qss PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(esplab_qss PRIVATE esplab_warnings)
+
 file(GLOB MANOEUVRE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-list(REMOVE_ITEM MANOEUVRE_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/fmvss126.cpp)
+list(REMOVE_ITEM MANOEUVRE_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/fmvss126.cpp ${CMAKE_CURRENT_SOURCE_DIR}/qss_lap.cpp)
 add_library(esplab_manoeuvres STATIC ${MANOEUVRE_SOURCES})
-target_link_libraries(esplab_manoeuvres PUBLIC esplab_sim esplab_fmvss126 PRIVATE esplab_warnings)
+target_link_libraries(esplab_manoeuvres PUBLIC esplab_sim esplab_fmvss126 esplab_qss PRIVATE esplab_warnings)
