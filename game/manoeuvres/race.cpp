@@ -1,12 +1,13 @@
 // Race track (thesis 2.6.6): a flying start at 60 km/h in 2nd, timed laps on the racing line.
 #include <algorithm>
 
+#include "game/manoeuvres/lap_bound.h"
 #include "game/manoeuvres/manoeuvre_parts.h"
+#include "physics/car_settings.h"
 
 namespace game {
 namespace {
 
-constexpr double kRacingLineMargin_m = 1.0;  // between the body and the road edge on the racing line [m]
 constexpr double kStartSpeed_kmh = 60;
 constexpr double kLapTimeAllowance_s = 200;  // per lap, before the run has failed [s]
 
@@ -22,6 +23,12 @@ class Race : public Manoeuvre {
   std::unique_ptr<Driver> driver(const RunContext& c) override {
     // The racing line keeps the car's centre half its width plus a margin from the road edges.
     const auto line = c.library.racingLine(c.track, 0.5 * c.car.width_m + kRacingLineMargin_m);
+    // The quasi-steady-state bound on the same line with the car's measured envelope at the
+    // friction the driver expects (cached per car and μ in the library): what the lap time is
+    // measured against. It only reads; the driver and the run do not depend on it.
+    const std::string car_path = c.settings.car.empty() ? physics::defaultCarPath() : c.settings.car;
+    const auto envelope = c.library.lapBoundEnvelope(c.car, fileHash(car_path), c.mu);
+    qss_lap_s_ = lineLapBound(*line, c.track->isClosed(), *envelope).lap_s;
     return pathDriver(c, PathDriver::fromLine(*line), true, driverSettings(c));
   }
   double maxTime_s(const RunContext&) const override { return kLapTimeAllowance_s * laps_ + 30; }
@@ -42,11 +49,15 @@ class Race : public Manoeuvre {
       all_cut = all_cut && lap.cut;
     }
     if (best > 0 || best_any > 0) r.results["lap_time_s"] = best > 0 ? best : best_any;
+    r.results["qss_lap_s"] = qss_lap_s_;
+    if ((best > 0 || best_any > 0) && qss_lap_s_ > 0)
+      r.results["lap_ratio_to_qss"] = (best > 0 ? best : best_any) / qss_lap_s_;
     r.results["cut"] = all_cut;
   }
 
  private:
   int laps_ = 1;
+  double qss_lap_s_ = 0;  // QSS bound of one lap on the driven line [s]
 };
 
 }  // namespace

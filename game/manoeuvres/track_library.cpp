@@ -1,5 +1,6 @@
 #include "game/manoeuvres/track_library.h"
 
+#include "game/manoeuvres/gg_envelope.h"
 #include "tracks/line_optimiser.h"
 #include "tracks/track_loader.h"
 
@@ -46,6 +47,16 @@ std::shared_ptr<const TrackLibrary::Line> TrackLibrary::racingLine(const std::sh
                                                                         : track->centreLine());
   std::lock_guard<std::mutex> lock(mutex_);
   return lines_.emplace(key, LineEntry{track, std::move(line)}).first->second.line;
+}
+
+std::shared_ptr<const Envelope> TrackLibrary::lapBoundEnvelope(const physics::CarSettings& car,
+                                                               const std::string& car_key, double mu) {
+  std::lock_guard<std::mutex> lock(envelope_mutex_);
+  const auto key = std::make_pair(car_key, mu);
+  auto it = envelopes_.find(key);
+  if (it != envelopes_.end()) return it->second;
+  auto e = std::make_shared<const Envelope>(measureGgEnvelope(car, lapBoundGgSettings(mu)).envelope());
+  return envelopes_.emplace(key, std::move(e)).first->second;
 }
 
 }  // namespace game

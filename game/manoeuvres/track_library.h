@@ -12,6 +12,8 @@
 #include <utility>
 #include <vector>
 
+#include "game/manoeuvres/qss_lap.h"
+#include "physics/car_settings.h"
 #include "tracks/track.h"
 
 namespace game {
@@ -33,6 +35,13 @@ class TrackLibrary {
   // line is its centre line.
   std::shared_ptr<const Line> racingLine(const std::shared_ptr<const tracks::Track>& track, double keep_in_m);
 
+  // The g-g-v envelope a race run's lap bound (qss_lap_s) uses, measured by simulation on a flat
+  // pad of peak μ `mu` with lapBoundGgSettings (game/manoeuvres/gg_envelope.h), once per
+  // (car_key, μ): `car_key` names the car's content (its file hash). Concurrent first requests
+  // wait for one measurement.
+  std::shared_ptr<const Envelope> lapBoundEnvelope(const physics::CarSettings& car, const std::string& car_key,
+                                                   double mu);
+
  private:
   std::mutex mutex_;
   std::map<std::pair<std::string, double>, std::shared_ptr<const tracks::Track>> tracks_;
@@ -43,6 +52,8 @@ class TrackLibrary {
     std::shared_ptr<const Line> line;
   };
   std::map<std::pair<const tracks::Track*, double>, LineEntry> lines_;
+  std::mutex envelope_mutex_;  // held through a measurement (≈ 1 s), apart from mutex_
+  std::map<std::pair<std::string, double>, std::shared_ptr<const Envelope>> envelopes_;
 };
 
 }  // namespace game
