@@ -72,7 +72,7 @@ std::string writeGgPlots(const GgEnvelopeResult& r, const std::string& png_path)
   sp.title = "measured limits against speed (flat pad)";
   sp.x_label = "speed [km/h]";
   sp.y_label = "acceleration [m/s#u2#d]";
-  PlotLine lat{"lateral max", {}, {}, -1, 1.8, false}, acc{"acceleration max (best gear)", {}, {}, -1, 1.8, false},
+  PlotLine lat{"lateral max", {}, {}, -1, 1.8, false}, acc{"accel max (best gear)", {}, {}, -1, 1.8, false},
       brk{"braking max", {}, {}, -1, 1.8, false};
   for (const GgRow& row : r.rows) {
     lat.x.push_back(row.speed_kmh), lat.y.push_back(row.lat_max_mps2);

@@ -46,6 +46,13 @@ TEST(Race, DrivesTheLapsAskedFor) {
   // The second lap starts flying, the first from the 60 km/h roll to the line: neither is a
   // lap of a different track (README: about 91 s for the careful driver).
   EXPECT_NEAR(r.laps_s[0], r.laps_s[1], 2.0);
+  // Each run carries the quasi-steady-state bound of its line: a point mass with the car's
+  // measured envelope is faster than any driven lap (the careful driver: 1.12 × the bound, 81 s),
+  // and the ratio is lap / bound.
+  const double qss = r.results["qss_lap_s"].get<double>();
+  EXPECT_GT(qss, 60.0);
+  EXPECT_LT(qss, best);
+  EXPECT_DOUBLE_EQ(r.results["lap_ratio_to_qss"].get<double>(), best / qss);
 }
 
 }  // namespace

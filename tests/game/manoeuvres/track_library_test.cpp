@@ -6,6 +6,19 @@
 
 namespace {
 
+// The race runs' lap-bound envelope is measured once per car and μ, not per run.
+TEST(TrackLibrary, LapBoundEnvelopeIsMeasuredOncePerCarAndMu) {
+  game::TrackLibrary lib;
+  const physics::CarSettings car = physics::loadCar(physics::defaultCarPath());
+  const auto dry = lib.lapBoundEnvelope(car, "car-a", 1.0);
+  EXPECT_EQ(lib.lapBoundEnvelope(car, "car-a", 1.0).get(), dry.get());
+  const auto snow = lib.lapBoundEnvelope(car, "car-a", 0.4);
+  EXPECT_NE(snow.get(), dry.get());
+  // Lateral grip scales with μ (reference.md: steady cornering at most about μ g).
+  EXPECT_LT(snow->latMax(20), 0.5 * dry->latMax(20));
+  EXPECT_LT(dry->latMax(20), 1.05 * 9.80665);
+}
+
 TEST(TrackLibrary, BuildsEachTrackOncePerMuOverride) {
   game::TrackLibrary lib;
   const auto a = lib.track("slalom");
