@@ -16,6 +16,7 @@ struct CarTestGgOptions {
   bool only = false;                    // --gg-only: the envelope without the sheet
   std::string plot;                     // --gg-plot FILE.png
   std::vector<std::string> qss_tracks;  // --qss-track NAME|FILE, repeatable
+  bool refine = false;                  // --qss-refine: also the bound on a lap-time-refined line
   std::string car;  // --car as given ("" = the default car): the cache key's file
   bool wanted() const { return gg || only || !plot.empty() || !qss_tracks.empty(); }
 };

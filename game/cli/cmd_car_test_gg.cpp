@@ -3,6 +3,7 @@
 #include "game/cli/car_test_gg.h"
 #include "game/manoeuvres/gg_envelope.h"
 #include "game/manoeuvres/lap_bound.h"
+#include "game/manoeuvres/line_refine.h"
 #include "game/manoeuvres/track_library.h"
 #include "game/report/gg_plots.h"
 #include "game/sim/simulation.h"
@@ -52,11 +53,27 @@ void addCarTestGgOptions(CLI::App* cmd, CarTestGgOptions& o) {
       "--gg-plot", o.plot,
       "Plot the envelope (implies --gg): the g-g diagram to FILE.png, the limits against speed to "
       "FILE-speed.png");
+  cmd->add_flag("--qss-refine", o.refine,
+                "With --qss-track: also the bound on a line refined for it (smooth sideways moves within "
+                "the road that lower the QSS lap; for the bound only, the driver keeps its line)");
   cmd->add_option(
       "--qss-track", o.qss_tracks,
       "With the envelope (implies --gg): the QSS lap bound on this track's racing line (built-in "
       "name, .json or circuit .csv; repeatable), with the full envelope and with the race runs' "
       "subset");
+}
+
+static void runCarTestGgRefine(const std::vector<tracks::LinePoint>& line, double keep_in_m, const Envelope& full, bool print,
+                        nlohmann::json& entry) {
+  LineRefineSettings rs;
+  rs.keep_in_m = keep_in_m;
+  const LineRefineResult rr = refineLineForQss(line, full, rs);
+  entry["qss_lap_refined_line_s"] = rr.qss_lap_s;
+  entry["qss_lap_polyline_curvature_s"] = rr.start_qss_lap_s;
+  entry["refine_solves"] = rr.solves;
+  if (print)
+    std::printf("  %-28s refined line %.2f s (the racing line with the same polyline curvature %.2f s; %d solves)\n",
+                "", rr.qss_lap_s, rr.start_qss_lap_s, rr.solves);
 }
 
 void runCarTestGg(const physics::CarSettings& car, const CarTestSettings& s,
@@ -97,6 +114,8 @@ void runCarTestGg(const physics::CarSettings& car, const CarTestSettings& s,
         std::printf("  %-28s %7.0f m  %7.2f s (race runs' subset %.2f s), %.0f-%.0f km/h\n",
                     name.c_str(), q.length_m, q.lap_s, qs.lap_s, 3.6 * q.min_speed_mps,
                     3.6 * q.max_speed_mps);
+      if (o.refine && track->isClosed())
+        runCarTestGgRefine(*line, 0.5 * car.width_m + kRacingLineMargin_m, full, print, laps.back());
     }
     j["qss_laps"] = laps;
   }

@@ -66,7 +66,7 @@ struct GgRow {
 
 struct GgCombinedPoint {
   double speed_kmh = 0;
-  double lat_fraction = 0;  // a_y held on the circle / a_y,max(v) [-]
+  double lat_fraction = 0;  // a_y held while cornering / a_y,max(v) [-]
   bool braking = false;     // braking (a_x < 0) or accelerating
   double ax_mps2 = 0;       // tangential acceleration [m/s^2]
   double ay_mps2 = 0;       // normal (centripetal) acceleration [m/s^2]
