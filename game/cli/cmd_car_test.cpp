@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "common/units.h"
+#include "game/cli/car_test_gg.h"
 #include "game/cli/commands.h"
 #include "game/cli/json_output.h"
 #include "game/manoeuvres/car_test.h"
@@ -17,18 +18,21 @@ void addCarTestCommand(CLI::App& app, int& exit_code) {
     std::string json;
   };
   auto opt = std::make_shared<Options>();
+  auto gg = std::make_shared<CarTestGgOptions>();
   cmd->add_option("--mu", opt->mu, "Peak friction of the test ground (1.0 dry asphalt, 0.4 packed snow)")
       ->check(CLI::Range(0.05, 1.5));
   cmd->add_option("--car", opt->car, "Car file (JSON) or built-in car name");
   cmd->add_option("--json", opt->json, "Write the figures as JSON to FILE ('-' for stdout)");
-  cmd->callback([opt, &exit_code]() {
+  addCarTestGgOptions(cmd, *gg);
+  cmd->callback([opt, gg, &exit_code]() {
     const physics::CarSettings car = opt->car.empty() ? physics::loadCar(physics::defaultCarPath())
                                                       : physics::loadCar(opt->car);
     CarTestSettings s;
     s.mu = opt->mu;
-    const CarTestResult r = runCarTest(car, s);
-    const nlohmann::json j = toJson(r, s, car);
-    if (opt->json != "-") {
+    gg->car = opt->car;
+    CarTestResult r = gg->only ? CarTestResult{} : runCarTest(car, s);
+    nlohmann::json j = gg->only ? nlohmann::json{{"car", car.name}, {"mu", s.mu}, {"step_s", s.step_s}} : toJson(r, s, car);
+    if (opt->json != "-" && !gg->only) {
       const double limit = (100 / 3.6) * (100 / 3.6) / (2 * s.mu * units::kGravity_mps2);
       std::printf("%s on a flat test ground, peak mu %.2f (no ABS, TCS or ESP)\n", car.name.c_str(), s.mu);
       if (std::isfinite(r.zero_to_100_s))
@@ -50,6 +54,8 @@ void addCarTestCommand(CLI::App& app, int& exit_code) {
       std::printf("  simulated %.0f s in %.2f s wall (%.0fx real time)\n", r.simulated_s, r.wall_s,
                   r.simulated_s / r.wall_s);
     }
+    runCarTestGg(car, s, *gg, opt->json != "-", j, r.failures);
+    if (gg->wanted()) j["failures"] = r.failures;
     if (!opt->json.empty()) writeJsonOutput(opt->json, j);  // OutputError: exit 2 (main.cpp)
     // A figure the sheet could not measure is a failed run, not a number to trust: exit 1.
     for (const std::string& f : r.failures)
