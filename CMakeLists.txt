@@ -49,6 +49,7 @@ set(ESPLAB_DATA_DIR "${CMAKE_SOURCE_DIR}/data")
 
 add_subdirectory(common)
 add_subdirectory(input)
+add_subdirectory(input/evdev)
 add_subdirectory(esp)
 add_subdirectory(tracks)
 if(ESPLAB_FUZZ)
