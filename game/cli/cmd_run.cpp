@@ -66,6 +66,10 @@ void addRunCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--record-inputs", rs->record_inputs_path, "Write the driver's inputs to FILE (CSV)");
   cmd->add_flag("--force", rs->force_replay,
                 "--replay: replay a log recorded for another manoeuvre, track, speed, car or mode");
+  cmd->add_option("--events", rs->events_path,
+                  "Drive with an evemu recording of a wheel or pad (evemu-record, esplab play --record-events)");
+  cmd->add_option("--mapping", rs->mapping_path,
+                  "--events: mapping profile (.json); default: the preset for the recorded device");
   cmd->add_option("--db", *db_path, "lap book (default: $XDG_DATA_HOME/esplab/laps.sqlite)");
   cmd->add_flag("--no-lap-book", *no_lap_book, "do not store the run in the lap book");
   cmd->callback([rs, telemetry, json, db_path, no_lap_book, &exit_code]() {

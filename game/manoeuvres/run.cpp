@@ -1,5 +1,6 @@
 // The run loop shared by every manoeuvre: resolve the settings, set the manoeuvre up, step the
 // simulation with its driver (or a replayed log) until it is done, and collect the result.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -11,6 +12,7 @@
 #include "esp/mode.h"
 #include "game/manoeuvres/manoeuvre.h"
 #include "game/sim/drivers.h"
+#include "game/sim/event_driver.h"
 #include "game/sim/input_log.h"
 #include "game/sim/simulation.h"
 #include "physics/car_settings.h"
@@ -36,6 +38,13 @@ void checkOptions(const ManoeuvreInfo& m, const RunSettings& rs) {
   if (!rs.record_inputs_path.empty() && !m.accepts(kOptionRecordInputs))
     rejectOption(m, kOptionRecordInputs, "--record-inputs");
   if (rs.find_max_speed && !m.accepts(kOptionFindMaxSpeed)) rejectOption(m, kOptionFindMaxSpeed, "--find-max-speed");
+  if (!rs.events_path.empty() && !m.accepts(kOptionReplay)) rejectOption(m, kOptionReplay, "--events");
+  if (!rs.events_path.empty() && !rs.replay_path.empty())
+    throw std::invalid_argument("--events and --replay both drive the car; give one");
+  if (!rs.mapping_path.empty() && rs.events_path.empty())
+    throw std::invalid_argument("--mapping applies to --events only");
+  if (rs.find_max_speed && !rs.events_path.empty())
+    throw std::invalid_argument("--find-max-speed searches entry speeds with the path driver; it cannot replay --events");
   if (rs.find_max_speed && !rs.replay_path.empty())
     throw std::invalid_argument("--find-max-speed searches entry speeds with the path driver; it cannot replay an input log");
 }
@@ -84,7 +93,16 @@ RunResult runOnce(const ManoeuvreInfo& info, const RunSettings& rs, TrackLibrary
       throw esplab::LoadError(rs.replay_path, "header", mismatch + " (--force replays it anyway)");
     replay = std::make_unique<ReplayDriver>(std::move(log));
   }
-  Driver& driver = replay ? static_cast<Driver&>(*replay) : *scripted;
+  std::unique_ptr<EventDriver> events;
+  if (!rs.events_path.empty()) {
+    // A person's recorded device through the live mapping code; the car's own lock and gears.
+    EventDriverSettings es;
+    es.max_steer_wheel_rad = units::degToRad(c.car.steering.ratio * c.car.steering.max_road_wheel_deg);
+    es.max_gear = int(c.car.drivetrain.gear_ratios.size());
+    es.initial_gear = setup.initial_gear;
+    events = EventDriver::fromFiles(rs.events_path, rs.mapping_path, es);
+  }
+  Driver& driver = replay ? static_cast<Driver&>(*replay) : events ? static_cast<Driver&>(*events) : *scripted;
 
   RunResult r;
   r.manoeuvre = info.name;
@@ -98,7 +116,11 @@ RunResult runOnce(const ManoeuvreInfo& info, const RunSettings& rs, TrackLibrary
   Simulation sim(setup);
   r.setup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double max_time_s = manoeuvre->maxTime_s(c);
-  const long long max_ticks = replay ? (long long)replay->size() : std::llround(max_time_s / rs.step_s);
+  // A replay lasts as long as its log; a recording of a device as long as its events (the run
+  // may end earlier when the manoeuvre is done, as a person's run would).
+  const long long max_ticks = replay   ? (long long)replay->size()
+                              : events ? std::min(events->lengthTicks(), std::llround(max_time_s / rs.step_s))
+                                       : std::llround(max_time_s / rs.step_s);
   bool timed_out = true;
   for (long long n = 0; n < max_ticks; ++n) {
     const input::DriverCommand cmd = driver.command(sim.view());
@@ -114,7 +136,7 @@ RunResult runOnce(const ManoeuvreInfo& info, const RunSettings& rs, TrackLibrary
       break;
     }
   }
-  if (replay) timed_out = false;
+  if (replay || (events && max_ticks == events->lengthTicks())) timed_out = false;  // the recording ended
   sim.fillResult(r);
   if (timed_out && r.failure.empty())
     r.failure = "did not finish within " + std::to_string(int(max_time_s)) + " s";
