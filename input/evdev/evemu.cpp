@@ -61,11 +61,11 @@ class LineParser {
 void addBits(std::vector<int>& codes, int type, int byte_offset, const std::vector<std::string_view>& f,
              const LineParser& p) {
   const int max = maxCode(type);
-  for (size_t i = 2; i < f.size(); ++i) {
+  for (size_t i = 1; i < f.size(); ++i) {  // f[0] is the type
     const int byte = int(p.integer(f[i], 16, "bit byte", 0, 255));
     for (int bit = 0; bit < 8; ++bit) {
       if (!((byte >> bit) & 1)) continue;
-      const int code = (byte_offset + int(i) - 2) * 8 + bit;
+      const int code = (byte_offset + int(i) - 1) * 8 + bit;
       if (code > max) p.fail("bit " + std::to_string(code) + " beyond the highest " + typeName(type) + " code");
       codes.push_back(code);
     }

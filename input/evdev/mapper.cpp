@@ -70,6 +70,12 @@ int Mapper::value(const AxisInfo* a, int rest) const {
   return rest;  // not moved since the start (or since reconnecting): at rest
 }
 
+bool Mapper::seen(const AxisInfo* a) const {
+  for (const auto& [code, v] : axis_values_)
+    if (code == a->code) return true;
+  return false;
+}
+
 int Mapper::restValue(const AxisInfo& a, bool rests_at_max) const { return rests_at_max ? a.maximum : a.minimum; }
 
 double Mapper::pedal(const PedalBinding& b, const AxisInfo* a) const {
@@ -78,7 +84,7 @@ double Mapper::pedal(const PedalBinding& b, const AxisInfo* a) const {
 }
 
 double Mapper::steer(double speed_mps) const {
-  if (!steer_axis_) return 0;
+  if (!steer_axis_ || !seen(steer_axis_)) return 0;  // not moved yet: centred
   const SteeringBinding& b = profile_.steering;
   const AxisInfo& a = *steer_axis_;
   // evdev wheels and sticks read their minimum at full left; ISO 8855 steering is + left.
@@ -114,7 +120,7 @@ ControlFrame Mapper::take(double speed_mps) {
   f.command.throttle = pedal(profile_.throttle, throttle_axis_);
   f.command.brake = pedal(profile_.brake, brake_axis_);
   f.command.clutch = pedal(profile_.clutch, clutch_axis_);
-  if (combined_axis_) {
+  if (combined_axis_ && seen(combined_axis_)) {
     const AxisInfo& a = *combined_axis_;
     double x = applyDeadzone(centredAxis(value(&a, (a.minimum + a.maximum) / 2), a), profile_.combined.deadzone);
     if (profile_.combined.throttle_at_min) x = -x;  // x > 0: towards the throttle

@@ -52,6 +52,7 @@ class Mapper {
   double steer(double speed_mps) const;
   double pedal(const PedalBinding& b, const AxisInfo* a) const;
   int value(const AxisInfo* a, int rest) const;
+  bool seen(const AxisInfo* a) const;
   int restValue(const AxisInfo& a, bool rests_at_max) const;
 
   MappingProfile profile_;

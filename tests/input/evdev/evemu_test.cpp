@@ -30,8 +30,8 @@ TEST(Evemu, ReadsTheDescriptionOfAG29) {
   ASSERT_EQ(r.device.axes.size(), 4u);  // ABS_X, ABS_Y, ABS_Z, ABS_RZ
   EXPECT_EQ(r.device.axis(ABS_X)->maximum, 65535);
   EXPECT_EQ(r.device.axis(ABS_RZ)->maximum, 255);
-  // The paddles from the fifth key line: byte 36 = 0x30 → codes 36·8+4 and +5.
-  EXPECT_EQ(r.device.keys, (std::vector<int>{BTN_TOP2, BTN_PINKIE}));
+  // From the fifth key line: byte 36 = 0x31 → codes 36·8 + 0, 4 and 5.
+  EXPECT_EQ(r.device.keys, (std::vector<int>{BTN_TRIGGER, BTN_TOP2, BTN_PINKIE}));
   EXPECT_EQ(r.device.ff_effects, (std::vector<int>{FF_CONSTANT}));
 }
 

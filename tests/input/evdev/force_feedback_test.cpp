@@ -1,6 +1,8 @@
 // Force-feedback levels from tyre and vehicle quantities.
 #include "input/evdev/force_feedback.h"
 
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 namespace ev = input::evdev;

@@ -7,7 +7,8 @@ namespace samples {
 
 // A Logitech G29 as the kernel describes it (docs/reference.md): ABS_X 0-65535 (900°), pedals
 // ABS_Y/ABS_Z/ABS_RZ 0-255 reading 255 released; BTN_TOP2 (0x124) and BTN_PINKIE (0x125) are
-// the paddles: byte 36 (bits 4, 5) of the key mask, on the fifth `B: 01` line.
+// the paddles and BTN_TRIGGER (0x120) the cross button: byte 36 (bits 0, 4, 5) of the key mask,
+// on the fifth `B: 01` line.
 inline const std::string kG29Description =
     "# EVEMU 1.3\n"
     "# Kernel: 6.1.0-13-amd64\n"
@@ -20,7 +21,7 @@ inline const std::string kG29Description =
     "B: 01 00 00 00 00 00 00 00 00\n"
     "B: 01 00 00 00 00 00 00 00 00\n"
     "B: 01 00 00 00 00 00 00 00 00\n"
-    "B: 01 00 00 00 00 30 00 00 00\n"
+    "B: 01 00 00 00 00 31 00 00 00\n"
     "B: 03 27 00 00 00 00 00 00 00\n"
     "B: 15 00 00 00 00 00 00 00 00\n"
     "B: 15 00 00 04 00 00 00 00 00\n"  // FF_CONSTANT = 0x52: byte 10, bit 2
