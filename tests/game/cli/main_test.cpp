@@ -202,3 +202,54 @@ TEST(Cli, EveryJsonOptionReportsAnUnwritableFile) {
     EXPECT_NE(o.output.find(dest), std::string::npos) << cmd << ": " << o.output;
   }
 }
+
+// `esplab devices`: this machine has no input devices, so the list is empty and that is no error.
+TEST(Cli, DevicesJsonIsAnEmptyListWithoutDevices) {
+  const auto dir = tempDir("devices");  // an input folder with no event nodes
+  const Outcome o = esplab("devices --input-dir " + dir.string() + " --json -");
+  EXPECT_EQ(o.code, 0) << o.output;
+  EXPECT_EQ(nlohmann::json::parse(o.output), nlohmann::json::array());
+}
+
+namespace {
+// A short G29 recording: throttle down from 0.2 s, steering a little left at 0.5 s.
+const std::string kG29Recording =
+    "# EVEMU 1.3\n"
+    "N: Logitech G29 Driving Force Racing Wheel\n"
+    "I: 0003 046d c24f 0111\n"
+    "A: 00 0 65535 0 0 0\n"
+    "A: 01 0 255 0 0 0\n"
+    "A: 02 0 255 0 0 0\n"
+    "A: 05 0 255 0 0 0\n"
+    "E: 1700000000.000000 0003 0000 32768\t# EV_ABS / ABS_X\n"
+    "E: 1700000000.000000 0000 0000 0000\t# SYN_REPORT\n"
+    "E: 1700000000.200000 0003 0002 0000\n"
+    "E: 1700000000.200000 0000 0000 0000\n"
+    "E: 1700000000.500000 0003 0000 30000\n"
+    "E: 1700000000.500000 0000 0000 0000\n"
+    "E: 1700000001.500000 0000 0000 0000\n";
+}  // namespace
+
+TEST(Cli, RunEventsGivesTheSameRunTwice) {
+  const auto dir = tempDir("events");
+  std::ofstream(dir / "g29.ev") << kG29Recording;
+  const std::string args = "run -m race --mode race --no-lap-book --json - --events " + (dir / "g29.ev").string();
+  const Outcome a = esplab(args), b = esplab(args);
+  ASSERT_EQ(a.code, 1) << a.output;  // 1.5 s of a race lap: the lap is not completed
+  ASSERT_EQ(b.code, 1) << b.output;
+  nlohmann::json ja = nlohmann::json::parse(a.output), jb = nlohmann::json::parse(b.output);
+  EXPECT_EQ(ja["driver"], "events");
+  EXPECT_GT(ja["metrics"]["speed_max_kmh"].get<double>(), 5);  // 1.3 s of full throttle moved the car
+  ja.erase("timing");  // wall-clock times differ between runs; nothing else may
+  jb.erase("timing");
+  EXPECT_EQ(ja.dump(), jb.dump());
+  EXPECT_EQ(ja["state_hash"], jb["state_hash"]);
+}
+
+TEST(Cli, MalformedRecordingExitsTwoNamingTheLine) {
+  const auto dir = tempDir("events_bad");
+  std::ofstream(dir / "bad.ev") << kG29Recording << "E: 1700000002.000000 0003 00zz 5\n";
+  const Outcome o = esplab("run -m race --no-lap-book --events " + (dir / "bad.ev").string());
+  EXPECT_EQ(o.code, 2) << o.output;
+  EXPECT_NE(o.output.find("bad.ev: line 15"), std::string::npos) << o.output;
+}
