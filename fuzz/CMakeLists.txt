@@ -19,3 +19,8 @@ target_link_libraries(fuzz_circuit_csv PRIVATE esplab_tracks esplab_warnings)
 # only its source here.
 esplab_fuzz_target(input_log ${CMAKE_SOURCE_DIR}/game/sim/input_log.cpp)
 target_link_libraries(fuzz_input_log PRIVATE esplab_input esplab_common esplab_warnings)
+# Evemu recordings and mapping profiles (input/evdev: libevdev, no physics).
+esplab_fuzz_target(evemu)
+target_link_libraries(fuzz_evemu PRIVATE esplab_input_evdev esplab_warnings)
+esplab_fuzz_target(mapping)
+target_link_libraries(fuzz_mapping PRIVATE esplab_input_evdev esplab_warnings)

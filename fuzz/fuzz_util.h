@@ -20,6 +20,8 @@ Outcome mode(std::string_view input);
 Outcome track(std::string_view input);
 Outcome circuitCsv(std::string_view input);
 Outcome inputLog(std::string_view input);
+Outcome evemu(std::string_view input);    // fuzz/evemu_fuzz.cpp
+Outcome mapping(std::string_view input);  // fuzz/mapping_fuzz.cpp
 
 inline std::string_view text(const uint8_t* data, size_t size) {
   return {reinterpret_cast<const char*>(data), size};

@@ -37,8 +37,9 @@ target_link_libraries(esplab_bullet_free_check PRIVATE esplab_tracks esplab_inpu
 add_executable(fuzz_regressions_tests fuzz/regressions_test.cpp
   ${CMAKE_SOURCE_DIR}/fuzz/car_fuzz.cpp ${CMAKE_SOURCE_DIR}/fuzz/mode_fuzz.cpp
   ${CMAKE_SOURCE_DIR}/fuzz/track_fuzz.cpp ${CMAKE_SOURCE_DIR}/fuzz/circuit_csv_fuzz.cpp
-  ${CMAKE_SOURCE_DIR}/fuzz/input_log_fuzz.cpp)
-target_link_libraries(fuzz_regressions_tests PRIVATE esplab_sim GTest::gtest_main esplab_warnings)
+  ${CMAKE_SOURCE_DIR}/fuzz/input_log_fuzz.cpp ${CMAKE_SOURCE_DIR}/fuzz/evemu_fuzz.cpp
+  ${CMAKE_SOURCE_DIR}/fuzz/mapping_fuzz.cpp)
+target_link_libraries(fuzz_regressions_tests PRIVATE esplab_sim esplab_input_evdev GTest::gtest_main esplab_warnings)
 target_compile_definitions(fuzz_regressions_tests PRIVATE ESPLAB_FUZZ_NO_MAIN
   ESPLAB_FUZZ_DIR="${CMAKE_SOURCE_DIR}/fuzz")
 gtest_discover_tests(fuzz_regressions_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

@@ -80,4 +80,16 @@ TEST(FuzzRegressions, InputLogInputsLoadOrAreRejected) {
   EXPECT_GE(rejected, 0);
 }
 
+TEST(FuzzRegressions, EvemuInputsLoadOrAreRejected) {
+  int rejected = 0;
+  EXPECT_GE(runAll("evemu", fuzz::evemu, &rejected), 2);
+  EXPECT_GE(rejected, 1);  // the seed time-going-back.ev takes the rejection path
+}
+
+TEST(FuzzRegressions, MappingInputsLoadOrAreRejected) {
+  int rejected = 0;
+  EXPECT_GE(runAll("mapping", fuzz::mapping, &rejected), 7);  // the presets of data/input
+  EXPECT_GE(rejected, 1);  // the seed unknown-axis-name.json takes the rejection path
+}
+
 }  // namespace
