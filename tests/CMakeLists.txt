@@ -31,7 +31,7 @@ add_dependencies(game_cli_tests esplab)
 # Headers that promise to build without Bullet, compiled against esp/tracks/input/common and the
 # renderer only (no Bullet include path): a Bullet include in one of them fails the build.
 add_library(esplab_bullet_free_check OBJECT contracts/bullet_free_headers.cpp)
-target_link_libraries(esplab_bullet_free_check PRIVATE esplab_tracks esplab_input esplab_common esplab_render esplab_warnings)
+target_link_libraries(esplab_bullet_free_check PRIVATE esplab_tracks esplab_input esplab_input_evdev esplab_common esplab_render esplab_warnings)
 
 # The fuzz targets' code (fuzz/, without libFuzzer) on every checked-in regression input and seed.
 add_executable(fuzz_regressions_tests fuzz/regressions_test.cpp

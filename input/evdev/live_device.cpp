@@ -205,4 +205,11 @@ EventSource::Status LiveSource::poll(long long tick, std::vector<InputEvent>& ou
   return Status::Connected;
 }
 
+std::unique_ptr<ForceFeedbackDevice> openForceFeedback(const LiveSource& source, const MappingProfile& profile) {
+  const DeviceInfo& d = source.info();
+  const bool constant = d.hasFf(FF_CONSTANT), spring = d.hasFf(FF_SPRING), rumble = d.hasFf(FF_RUMBLE);
+  if (!profile.force_feedback || !source.writable() || source.fd() < 0 || !(constant || spring || rumble)) return nullptr;
+  return std::make_unique<EvdevForceFeedback>(source.fd(), constant, spring, rumble);
+}
+
 }  // namespace input::evdev

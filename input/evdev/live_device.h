@@ -9,7 +9,9 @@
 #include <vector>
 
 #include "input/evdev/device_info.h"
+#include "input/evdev/force_feedback.h"
 #include "input/evdev/mapper.h"
+#include "input/evdev/mapping.h"
 
 struct libevdev;  // libevdev/libevdev.h, kept out of this header
 
@@ -77,5 +79,10 @@ class LiveSource : public EventSource {
   bool writable_ = false;
   ::libevdev* dev_ = nullptr;
 };
+
+// The force-feedback device for a live source, or nullptr when the profile leaves force
+// feedback off (every pad preset does), the node is read-only, or the device has none of the
+// constant, spring and rumble effects. The source must outlive it.
+std::unique_ptr<ForceFeedbackDevice> openForceFeedback(const LiveSource& source, const MappingProfile& profile);
 
 }  // namespace input::evdev
