@@ -1,8 +1,7 @@
 // Compiled without Bullet's include path (tests/CMakeLists.txt): the headers below are the
 // contracts that promise no Bullet — the driver's seat (a human or scripted driver sees plain
 // vehicle state, and the replay of a recorded input device), the FMVSS 126 evaluation and the
-// renderer's snapshot. If one of them grows a
-// Bullet include, the build fails here.
+// renderer's snapshot. If one of them grows a Bullet include, the build fails here.
 #include "game/manoeuvres/fmvss126.h"
 #include "game/sim/driver.h"
 #include "game/sim/event_driver.h"
