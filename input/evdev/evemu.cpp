@@ -238,6 +238,10 @@ std::string evemuEventLine(const InputEvent& e) {
 
 EvemuWriter::EvemuWriter(std::ostream& out, const DeviceInfo& d) : out_(out) { out_ << evemuDescription(d); }
 
+void EvemuWriter::begin(int64_t t0_us) {
+  if (first_) write({t0_us, EV_SYN, SYN_REPORT, 0});
+}
+
 void EvemuWriter::write(const InputEvent& e) {
   if (first_) t0_us_ = e.time_us;
   first_ = false;

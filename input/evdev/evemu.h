@@ -36,6 +36,10 @@ std::string evemuEventLine(const InputEvent& e);
 class EvemuWriter {
  public:
   EvemuWriter(std::ostream& out, const DeviceInfo& d);
+  // Marks the run's start (tick 0) with a SYN_REPORT at `t0_us` on the events' clock, so a
+  // replay's tick 0 is the run's tick 0 even when the first real event comes later. Call once,
+  // before the first write; without it the first event is time 0.
+  void begin(int64_t t0_us);
   void write(const InputEvent& e);  // e.time_us on any clock; written relative to the first
 
  private:

@@ -120,12 +120,12 @@ std::vector<DeviceProbe> probeDevices(const std::string& dir, const OpenFunction
 
 LiveSource::LiveSource(const std::string& path, std::string dir, long long rescan_interval_ticks)
     : dir_(std::move(dir)), rescan_interval_ticks_(rescan_interval_ticks) {
-  if (!open(path, nullptr)) throw DeviceError(path, errno, "cannot open");
+  if (!open(path, false)) throw DeviceError(path, errno, "cannot open");
 }
 
 LiveSource::~LiveSource() { close(); }
 
-bool LiveSource::open(const std::string& path, std::vector<InputEvent>* state_out) {
+bool LiveSource::open(const std::string& path, bool must_match) {
   int fd = ::open(path.c_str(), O_RDWR | O_NONBLOCK | O_CLOEXEC);
   writable_ = fd >= 0;
   if (fd < 0) fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
@@ -138,7 +138,7 @@ bool LiveSource::open(const std::string& path, std::vector<InputEvent>* state_ou
     return false;
   }
   DeviceInfo d = describe(dev, path);
-  if (state_out && !d.sameDevice(info_)) {
+  if (must_match && !d.sameDevice(info_)) {
     libevdev_free(dev);
     ::close(fd);
     return false;
@@ -146,13 +146,12 @@ bool LiveSource::open(const std::string& path, std::vector<InputEvent>* state_ou
   fd_ = fd;
   dev_ = dev;
   info_ = std::move(d);
-  if (state_out) {
-    // The device comes back as it is now: its axes where they stand, its buttons as held.
-    for (const AxisInfo& a : info_.axes)
-      state_out->push_back({0, EV_ABS, uint16_t(a.code), libevdev_get_event_value(dev_, EV_ABS, unsigned(a.code))});
-    for (int k : info_.keys)
-      if (libevdev_get_event_value(dev_, EV_KEY, unsigned(k))) state_out->push_back({0, EV_KEY, uint16_t(k), 1});
-  }
+  // The device as it is now: its axes where they stand, its buttons as held.
+  pending_.clear();
+  for (const AxisInfo& a : info_.axes)
+    pending_.push_back({0, EV_ABS, uint16_t(a.code), libevdev_get_event_value(dev_, EV_ABS, unsigned(a.code))});
+  for (int k : info_.keys)
+    if (libevdev_get_event_value(dev_, EV_KEY, unsigned(k))) pending_.push_back({0, EV_KEY, uint16_t(k), 1});
   return true;
 }
 
@@ -170,14 +169,12 @@ EventSource::Status LiveSource::poll(long long tick, std::vector<InputEvent>& ou
     std::error_code ec;
     for (const auto& e : std::filesystem::directory_iterator(dir_, ec)) {
       if (e.path().filename().string().rfind("event", 0) != 0) continue;
-      std::vector<InputEvent> state;
-      if (open(e.path().string(), &state)) {
-        out.insert(out.end(), state.begin(), state.end());
-        return Status::Connected;
-      }
+      if (open(e.path().string(), true)) break;
     }
-    return Status::Disconnected;
+    if (!dev_) return Status::Disconnected;
   }
+  out.insert(out.end(), pending_.begin(), pending_.end());
+  pending_.clear();
   input_event ev;
   unsigned flags = LIBEVDEV_READ_FLAG_NORMAL;
   for (;;) {

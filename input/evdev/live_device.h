@@ -53,7 +53,8 @@ bool isGameController(const DeviceInfo& d);
 // A live device. Opened read-write when allowed (force feedback writes to it), else read-only.
 // When a read reports the device gone (ENODEV), it closes it and reports Disconnected; every
 // `rescan_interval_ticks` it looks for the same device among `dir`'s nodes and reopens it,
-// first replaying the device's current axis and button state as events.
+// first replaying the device's current axis and button state as events (the first poll after
+// the first open does the same, so a pedal already pressed at the start is seen).
 class LiveSource : public EventSource {
  public:
   // Throws DeviceError (permissionDenied() for EACCES/EPERM).
@@ -68,7 +69,9 @@ class LiveSource : public EventSource {
   bool writable() const { return writable_; }
 
  private:
-  bool open(const std::string& path, std::vector<InputEvent>* state_out);
+  // Opens `path` and queues its current state in pending_; when `must_match`, only the device
+  // described by info_ is accepted (hot-plug).
+  bool open(const std::string& path, bool must_match);
   void close();
 
   DeviceInfo info_;
@@ -77,6 +80,7 @@ class LiveSource : public EventSource {
   long long last_scan_tick_ = -1;
   int fd_ = -1;
   bool writable_ = false;
+  std::vector<InputEvent> pending_;  // the state read at open, handed out by the next poll
   ::libevdev* dev_ = nullptr;
 };
 

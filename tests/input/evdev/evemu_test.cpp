@@ -3,6 +3,8 @@
 
 #include <linux/input.h>
 
+#include <sstream>
+
 #include <gtest/gtest.h>
 
 #include "common/load_error.h"
@@ -86,4 +88,18 @@ TEST(Evemu, WrittenRecordingReadsBackTheSame) {
   EXPECT_EQ(again.events[2].time_us, 250'001);
   EXPECT_EQ(again.events[2].code, BTN_PINKIE);
   EXPECT_EQ(ev::evemuEventLine(again.events[0]).substr(0, 26), "E: 0.000000 0003 0000 100\t");
+}
+
+TEST(Evemu, WriterBeginMarksTickZero) {
+  // play starts at t0; the first real event comes 5.5 ms later: a replay must apply it at tick 5,
+  // not at tick 0, so the writer puts a SYN_REPORT at t0 first.
+  const ev::DeviceInfo d = ev::parseEvemu(samples::kG29Description + "E: 0.000000 0000 0000 0\n", "g29.ev").device;
+  std::ostringstream out;
+  ev::EvemuWriter w(out, d);
+  w.begin(1'000'000'000);
+  w.write({1'000'005'500, EV_ABS, ABS_Z, 0});
+  const ev::Recording r = ev::parseEvemu(out.str(), "written.ev");
+  ASSERT_EQ(r.events.size(), 2u);
+  EXPECT_EQ(r.events[1].time_us, 5500);
+  EXPECT_EQ(ev::eventTick(r.events[1].time_us), 5);
 }
