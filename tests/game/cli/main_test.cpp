@@ -253,3 +253,12 @@ TEST(Cli, MalformedRecordingExitsTwoNamingTheLine) {
   EXPECT_EQ(o.code, 2) << o.output;
   EXPECT_NE(o.output.find("bad.ev: line 15"), std::string::npos) << o.output;
 }
+
+TEST(Cli, DevicesOnANodeThatIsNotThereExitsTwo) {
+  const Outcome o = esplab("devices --device /nonexistent/esplab/event0");
+  EXPECT_EQ(o.code, 2) << o.output;
+  EXPECT_NE(o.output.find("/nonexistent/esplab/event0: cannot open"), std::string::npos) << o.output;
+  const Outcome c = esplab("devices --calibrate");  // no --out
+  EXPECT_EQ(c.code, 2) << c.output;
+  EXPECT_NE(c.output.find("--out"), std::string::npos) << c.output;
+}
