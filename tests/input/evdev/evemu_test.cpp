@@ -3,6 +3,7 @@
 
 #include <linux/input.h>
 
+#include <cstdio>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -102,4 +103,30 @@ TEST(Evemu, WriterBeginMarksTickZero) {
   ASSERT_EQ(r.events.size(), 2u);
   EXPECT_EQ(r.events[1].time_us, 5500);
   EXPECT_EQ(ev::eventTick(r.events[1].time_us), 5);
+}
+
+TEST(Evemu, DeviceWithManyAxesAndEvemuHeaderComments) {
+  // evemu-record's header: '#' lines describing every event type; then 27 axes (ABS_X … ABS_MISC
+  // and the hats), one of them with a negative range and a resolution.
+  std::string text =
+      "# EVEMU 1.3\n# Kernel: 6.1.0\n# DMI: dmi:bvnLENOVO\n# Input device name: \"Big Joystick\"\n"
+      "# Input device ID: bus 0x03 vendor 0x44f product 0xb10a version 0x100\n"
+      "# Supported events:\n#   Event type 0 (EV_SYN)\n#     Event code 0 (SYN_REPORT)\n"
+      "N: Big Joystick\nI: 0003 044f b10a 0100\n";
+  for (int code = 0; code <= 0x28; ++code) {
+    if (code >= 0x0b && code < 0x10) continue;
+    char line[64];
+    std::snprintf(line, sizeof line, "A: %02x %s\n", code, code == 0x10 ? "-1 1 0 0 0" : "0 1023 4 16 12");
+    text += line;
+  }
+  text += "E: 0.000000 0010 0000 0000\n";  // wrong: type 0x10 does not exist
+  EXPECT_THROW(ev::parseEvemu(text, "big.ev"), esplab::LoadError);
+  text.replace(text.rfind("0010 0000"), 9, "0003 0010");  // ABS_HAT0X
+  text.replace(text.rfind("0000\n"), 5, "-1\n");
+  const ev::Recording r = ev::parseEvemu(text, "big.ev");
+  EXPECT_EQ(r.device.axes.size(), 0x29u - 5);  // 0x00-0x0a and 0x10-0x28
+  ASSERT_NE(r.device.axis(0x10), nullptr);
+  EXPECT_EQ(r.device.axis(0x10)->minimum, -1);
+  EXPECT_EQ(r.device.axis(0x28)->resolution, 12);
+  EXPECT_EQ(r.events[0].value, -1);
 }
