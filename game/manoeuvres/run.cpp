@@ -41,6 +41,8 @@ void checkOptions(const ManoeuvreInfo& m, const RunSettings& rs) {
   if (!rs.events_path.empty() && !m.accepts(kOptionReplay)) rejectOption(m, kOptionReplay, "--events");
   if (!rs.events_path.empty() && !rs.replay_path.empty())
     throw std::invalid_argument("--events and --replay both drive the car; give one");
+  if (!rs.events_path.empty() && rs.step_s != 0.001)  // events are released by 1 ms tick
+    throw std::invalid_argument("--events replays device recordings at the 1 kHz step only");
   if (!rs.mapping_path.empty() && rs.events_path.empty())
     throw std::invalid_argument("--mapping applies to --events only");
   if (rs.find_max_speed && !rs.events_path.empty())
