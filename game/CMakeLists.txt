@@ -1,7 +1,8 @@
-# Wires the modules, in layers that depend one way: sim → manoeuvres → capture, report → batch → cli.
+# Wires the modules, in layers that depend one way: sim → manoeuvres → capture, report → batch, play → cli.
 add_subdirectory(sim)
 add_subdirectory(manoeuvres)
 add_subdirectory(capture)
 add_subdirectory(report)
 add_subdirectory(batch)
+add_subdirectory(play)
 add_subdirectory(cli)

@@ -96,6 +96,7 @@ struct Hud::Impl {
   std::vector<HudVertex> verts;
 
   void buildAtlas(int height);
+  void flush(int width, int height);  // draws verts in one blended call
   void rect(float x, float y, float w, float h, Colour c) {
     const float u = white_u, v = white_v;
     const HudVertex a{x, y, u, v, c.r, c.g, c.b, c.a}, b{x + w, y, u, v, c.r, c.g, c.b, c.a},
@@ -278,6 +279,30 @@ std::string Hud::formatLapTime(double t) {
   return buf;
 }
 
+void Hud::Impl::flush(int width, int height) {
+  Impl& m = *this;
+  glViewport(0, 0, width, height);
+  glDisable(GL_DEPTH_TEST);
+  glDepthMask(GL_FALSE);
+  glDisable(GL_CULL_FACE);
+  glEnable(GL_BLEND);
+  glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+  glUseProgram(m.program);
+  glUniform2f(m.u_screen, float(width), float(height));
+  glUniform1i(m.u_atlas, 0);
+  glActiveTexture(GL_TEXTURE0);
+  glBindTexture(GL_TEXTURE_2D, m.texture);
+  glBindVertexArray(m.vao);
+  glBindBuffer(GL_ARRAY_BUFFER, m.vbo);
+  glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(m.verts.size() * sizeof(HudVertex)), m.verts.data(),
+               GL_STREAM_DRAW);
+  glDrawArrays(GL_TRIANGLES, 0, GLsizei(m.verts.size()));
+  glBindVertexArray(0);
+  glDisable(GL_BLEND);
+  glDepthMask(GL_TRUE);
+  gl::check("Hud::flush");
+}
+
 void Hud::draw(const FrameSnapshot& s, int width, int height, const StripChartHistory* chart) {
   Impl& m = *impl_;
   if (m.atlas_for_height != height) m.buildAtlas(height);
@@ -393,26 +418,39 @@ void Hud::draw(const FrameSnapshot& s, int width, int height, const StripChartHi
     plot(chart->body_slip_rad, m.settings.chart_slip_scale_deg * 3.14159265358979 / 180, kMagenta);
   }
 
-  glViewport(0, 0, width, height);
-  glDisable(GL_DEPTH_TEST);
-  glDepthMask(GL_FALSE);
-  glDisable(GL_CULL_FACE);
-  glEnable(GL_BLEND);
-  glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
-  glUseProgram(m.program);
-  glUniform2f(m.u_screen, float(width), float(height));
-  glUniform1i(m.u_atlas, 0);
-  glActiveTexture(GL_TEXTURE0);
-  glBindTexture(GL_TEXTURE_2D, m.texture);
-  glBindVertexArray(m.vao);
-  glBindBuffer(GL_ARRAY_BUFFER, m.vbo);
-  glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(m.verts.size() * sizeof(HudVertex)), m.verts.data(),
-               GL_STREAM_DRAW);
-  glDrawArrays(GL_TRIANGLES, 0, GLsizei(m.verts.size()));
-  glBindVertexArray(0);
-  glDisable(GL_BLEND);
-  glDepthMask(GL_TRUE);
-  gl::check("Hud::draw");
+  m.flush(width, height);
+}
+
+void Hud::drawNotes(const std::vector<std::string>& lines, const std::vector<bool>& highlight,
+                    int x, int y, int width, int height) {
+  Impl& m = *impl_;
+  if (lines.empty()) return;
+  if (m.atlas_for_height != height) m.buildAtlas(height);
+  m.verts.clear();
+  const float pad = float(height) * 10.0f / 720.0f;
+  // A tab splits a line into two columns; the second starts where the widest first one ends.
+  int first_w = 0, w = 0;
+  for (const std::string& l : lines) {
+    const size_t tab = l.find('\t');
+    if (tab != std::string::npos) first_w = std::max(first_w, m.textWidth(kSmall, l.substr(0, tab)));
+  }
+  const int gap = int(2 * pad);
+  for (const std::string& l : lines) {
+    const size_t tab = l.find('\t');
+    w = std::max(w, tab == std::string::npos ? m.textWidth(kSmall, l)
+                                             : first_w + gap + m.textWidth(kSmall, l.substr(tab + 1)));
+  }
+  const float lh = float(m.lineHeight(kSmall));
+  m.rect(float(x), float(y), float(w) + 2 * pad, lh * float(lines.size()) + 2 * pad, kPanel);
+  for (size_t i = 0; i < lines.size(); ++i) {
+    const Colour c = i < highlight.size() && highlight[i] ? kAmber : kText;
+    const float ly = float(y) + pad + lh * float(i);
+    const size_t tab = lines[i].find('\t');
+    m.text(kSmall, float(x) + pad, ly, lines[i].substr(0, tab), c);
+    if (tab != std::string::npos)
+      m.text(kSmall, float(x) + pad + float(first_w + gap), ly, lines[i].substr(tab + 1), c);
+  }
+  m.flush(width, height);
 }
 
 }  // namespace render

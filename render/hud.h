@@ -45,6 +45,13 @@ class Hud {
   void draw(const FrameSnapshot& snap, int width, int height,
             const StripChartHistory* chart = nullptr);
 
+  // A panel of text lines over the bound framebuffer (the player's notes and key help): its top
+  // left corner at (x, y) [px, from the top left], sized to the lines. `highlight[i]` draws line
+  // i in amber (a warning such as "behind real time"); missing entries are plain. A tab in a
+  // line starts a second, aligned column (key, then what it does).
+  void drawNotes(const std::vector<std::string>& lines, const std::vector<bool>& highlight, int x,
+                 int y, int width, int height);
+
   // Where the panels are for a frame size (tests look there).
   static PixelRect speedBox(int width, int height);
   static PixelRect lampBox(int width, int height);

@@ -143,6 +143,20 @@ struct Renderer::Gpu {
     const M3 n = m.block<3, 3>(0, 0).inverse().transpose();
     glUniformMatrix3fv(u_normal_mat, 1, GL_FALSE, n.data());
   }
+  // The lit program's per-frame uniforms for a camera and aspect ratio.
+  void frame(const RendererSettings& st, const Camera& camera, const std::array<float, 16>& vp) const {
+    Eigen::Vector3f sun(float(st.sun_dir[0]), float(st.sun_dir[1]), float(st.sun_dir[2]));
+    sun.normalize();
+    glUseProgram(lit);
+    glUniformMatrix4fv(u_viewproj, 1, GL_FALSE, vp.data());
+    glUniform3f(u_sun_dir, sun.x(), sun.y(), sun.z());
+    glUniform3f(u_sun, st.sun.r, st.sun.g, st.sun.b);
+    glUniform3f(u_sky_ambient, st.sky_ambient.r, st.sky_ambient.g, st.sky_ambient.b);
+    glUniform3f(u_ground_ambient, st.ground_ambient.r, st.ground_ambient.g, st.ground_ambient.b);
+    glUniform3f(u_eye, float(camera.eye[0]), float(camera.eye[1]), float(camera.eye[2]));
+    glUniform3f(u_fog_colour, st.horizon.r, st.horizon.g, st.horizon.b);
+    glUniform1f(u_fog_density, float(st.fog_density_1pm * camera.haze));
+  }
   void material(Rgb tint, float alpha, Rgb emissive, float unlit, float specular) const {
     glUniform4f(u_tint, tint.r, tint.g, tint.b, alpha);
     glUniform3f(u_emissive, emissive.r, emissive.g, emissive.b);
@@ -225,15 +239,7 @@ void Renderer::draw(const FrameSnapshot& snap, const Camera& camera, int width, 
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LEQUAL);  // later overlays at equal depth win (road markings over the road)
   glDepthMask(GL_TRUE);
-  glUseProgram(g.lit);
-  glUniformMatrix4fv(g.u_viewproj, 1, GL_FALSE, vp.data());
-  glUniform3f(g.u_sun_dir, sun.x(), sun.y(), sun.z());
-  glUniform3f(g.u_sun, st.sun.r, st.sun.g, st.sun.b);
-  glUniform3f(g.u_sky_ambient, st.sky_ambient.r, st.sky_ambient.g, st.sky_ambient.b);
-  glUniform3f(g.u_ground_ambient, st.ground_ambient.r, st.ground_ambient.g, st.ground_ambient.b);
-  glUniform3f(g.u_eye, float(camera.eye[0]), float(camera.eye[1]), float(camera.eye[2]));
-  glUniform3f(g.u_fog_colour, st.horizon.r, st.horizon.g, st.horizon.b);
-  glUniform1f(g.u_fog_density, float(st.fog_density_1pm * camera.haze));
+  g.frame(st, camera, vp);
 
   const Rgb white{1, 1, 1}, none{0, 0, 0};
   const std::array<float, 3> eye = {float(camera.eye[0]), float(camera.eye[1]),
@@ -363,6 +369,44 @@ void Renderer::draw(const FrameSnapshot& snap, const Camera& camera, int width, 
   glDepthMask(GL_TRUE);
   glBindVertexArray(0);
   gl::check("Renderer::draw");
+}
+
+void Renderer::drawGhost(const FrameSnapshot& snap, const Camera& camera, int width, int height) {
+  Gpu& g = *gpu_;
+  const RendererSettings& st = settings_;
+  glViewport(0, 0, width, height);
+  const std::array<float, 16> vp = viewProjection(camera, double(width) / height);
+  g.frame(st, camera, vp);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LEQUAL);
+  glDepthMask(GL_FALSE);
+  glEnable(GL_BLEND);
+  glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+  // Back faces culled: each pixel blends the ghost's nearest panel once, not front and back.
+  glEnable(GL_CULL_FACE);
+  glCullFace(GL_BACK);
+  const M4 body = translation(snap.x_m, snap.y_m, snap.z_m) *
+                  rotation(snap.yaw_rad, snap.pitch_rad, snap.roll_rad);
+  const Rgb none{0, 0, 0};
+  g.model(body);
+  g.material(st.ghost_tint, st.ghost_alpha, none, 0, 0.6f);
+  gl::draw(g.body);
+  glDisable(GL_CULL_FACE);
+  const CarDimensions& car = st.car;
+  for (int w = 0; w < kWheelCount; ++w) {
+    const WheelSnapshot& ws = snap.wheels[size_t(w)];
+    auto p = car.wheelRestPosition_body(w);
+    const double side = (w == kFL || w == kRL) ? 1.0 : -1.0;
+    const double r = car.wheelRadius_m(w);
+    g.model(body * translation(p[0], p[1], p[2] + ws.travel_m) * rotation(ws.steer_rad, 0, 0) *
+            rotation(0, ws.spin_rad, 0) * scale(r, side * car.tyreWidth_m(w), r));
+    g.material(st.ghost_tint, st.ghost_alpha, none, 0, 0.3f);
+    gl::draw(g.wheel);
+  }
+  glDepthMask(GL_TRUE);
+  glDisable(GL_BLEND);
+  glBindVertexArray(0);
+  gl::check("Renderer::drawGhost");
 }
 
 }  // namespace render

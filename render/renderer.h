@@ -30,6 +30,8 @@ struct RendererSettings {
   double marker_height_m = 1.6;                       // ESP/ABS marker above the ground [m]
   double marker_size_m = 0.14;                        // marker radius [m]
   double terrain_lod_distance_m = 120;  // terrain coarsens every this far from the eye [m]
+  float ghost_alpha = 0.35f;             // opacity of a ghost car (drawGhost) [0, 1]
+  Rgb ghost_tint{0.55f, 0.80f, 1.0f};    // a ghost's paint is multiplied by this (bluish)
 };
 
 class Renderer {
@@ -44,6 +46,11 @@ class Renderer {
   // Clears and draws the frame into the bound framebuffer's (0, 0, width, height) viewport.
   void draw(const FrameSnapshot& snap, const Camera& camera, int width, int height,
             const TyreMarks* marks = nullptr);
+
+  // Draws a second car (body and wheels) transparently over the frame draw() left in the bound
+  // framebuffer, with the same camera: the ghost of a replayed lap. Depth-tested against the
+  // frame but writes no depth, so the ghost never hides the scene behind it.
+  void drawGhost(const FrameSnapshot& ghost, const Camera& camera, int width, int height);
 
   const Scene& scene() const { return scene_; }
   const RendererSettings& settings() const { return settings_; }

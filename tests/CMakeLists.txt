@@ -24,6 +24,9 @@ esplab_module_tests(game/capture esplab_capture)
 esplab_module_tests(game/report esplab_report)
 esplab_module_tests(game/batch esplab_batch)
 esplab_module_tests(game/cli esplab_cli)
+esplab_module_tests(game/play esplab_play)
+# The play smoke test (tests/game/play/player_smoke_test.cpp) runs the built esplab under Xvfb.
+add_dependencies(game_play_tests esplab)
 # The CLI tests (tests/game/cli/main_test.cpp) run the built esplab binary.
 add_dependencies(game_cli_tests esplab)
 

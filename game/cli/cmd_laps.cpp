@@ -27,6 +27,7 @@ nlohmann::json bestLapsJson(const std::string& path, int64_t runs,
                     {"gap_s", b.gap_s},
                     {"gap_pct", b.gap_pct},
                     {"driver", b.driver},
+                    {"device", b.device},
                     {"aggressiveness", b.aggressiveness},
                     {"laps", b.laps},
                     {"recorded_at", b.recorded_at},
@@ -51,15 +52,15 @@ void printBestLaps(const std::string& path, int64_t runs, const std::vector<Best
     if (b.track != track) {
       track = b.track;
       std::cout << "\ntrack " << track << "\n";
-      std::snprintf(line, sizeof line, "  %-16s %10s %9s %7s  %-10s %5s %5s  %-20s %s\n", "mode",
-                    "best lap", "gap [s]", "gap [%]", "driver", "aggr", "laps", "recorded (UTC)",
-                    "esplab");
+      std::snprintf(line, sizeof line, "  %-16s %10s %9s %7s  %-10s %-10s %5s %5s  %-20s %s\n", "mode",
+                    "best lap", "gap [s]", "gap [%]", "driver", "device", "aggr", "laps",
+                    "recorded (UTC)", "esplab");
       std::cout << line;
     }
-    std::snprintf(line, sizeof line, "  %-16s %10s %+9.3f %+7.2f  %-10s %5.2f %5d  %-20s %s\n",
+    std::snprintf(line, sizeof line, "  %-16s %10s %+9.3f %+7.2f  %-10s %-10s %5.2f %5d  %-20s %s\n",
                   b.mode.c_str(), formatLapTime(b.lap_s).c_str(), b.gap_s, b.gap_pct,
-                  b.driver.c_str(), b.aggressiveness, b.laps, b.recorded_at.c_str(),
-                  b.esplab_version.c_str());
+                  b.driver.c_str(), b.device.empty() ? "-" : b.device.c_str(), b.aggressiveness,
+                  b.laps, b.recorded_at.c_str(), b.esplab_version.c_str());
     std::cout << line;
   }
 }

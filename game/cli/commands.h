@@ -13,5 +13,6 @@ void addTracksCommands(CLI::App& app, int& exit_code);   // tracks, track-image 
 void addCompareCommand(CLI::App& app, int& exit_code);   // compare (game/cmd_compare.cpp)
 void addLapsCommand(CLI::App& app, int& exit_code);      // laps: the lap book (game/cmd_laps.cpp)
 void addCaptureCommand(CLI::App& app, int& exit_code);   // capture: frames of a run (game/cmd_capture.cpp)
+void addPlayCommand(CLI::App& app, int& exit_code);      // play: drive in a window (game/cli/cmd_play.cpp)
 
 }  // namespace game

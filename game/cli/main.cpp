@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   game::addCompareCommand(app, exit_code);
   game::addLapsCommand(app, exit_code);
   game::addCaptureCommand(app, exit_code);
+  game::addPlayCommand(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

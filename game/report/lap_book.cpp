@@ -77,7 +77,8 @@ CREATE TABLE IF NOT EXISTS runs (
   failure TEXT NOT NULL,
   car_hash TEXT NOT NULL,
   mode_hash TEXT NOT NULL,
-  source TEXT NOT NULL            -- compare, run, play
+  source TEXT NOT NULL,           -- compare, run, play
+  device TEXT NOT NULL DEFAULT '' -- a human's input device (play); added later, see addMissingColumns
 );
 CREATE TABLE IF NOT EXISTS laps (
   run_id INTEGER NOT NULL REFERENCES runs(id) ON DELETE CASCADE,
@@ -143,6 +144,19 @@ LapBook::LapBook(const std::string& path) : path_(path) {
   sqlite3_busy_timeout(db_, 10000);
   exec("PRAGMA foreign_keys = ON");
   exec(kSchema);
+  addMissingColumns();
+}
+
+// A book written before a column existed gets it (with its default), so old books still open
+// and old rows read as scripted runs.
+void LapBook::addMissingColumns() {
+  bool has_device = false;
+  {
+    Statement q(db_, path_, "PRAGMA table_info(runs)");
+    while (q.step())
+      if (q.text(1) == "device") has_device = true;
+  }  // finalised before the ALTER
+  if (!has_device) exec("ALTER TABLE runs ADD COLUMN device TEXT NOT NULL DEFAULT ''");
 }
 
 LapBook::~LapBook() { sqlite3_close(db_); }
@@ -161,8 +175,8 @@ int64_t LapBook::record(const RunResult& r, const std::string& source, const std
   try {
     Statement ins(db_, path_,
                   "INSERT INTO runs (recorded_at, esplab_version, manoeuvre, track, mode, driver, "
-                  "aggressiveness, completed, spun, cones_hit, time_s, failure, car_hash, mode_hash, source) "
-                  "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15)");
+                  "aggressiveness, completed, spun, cones_hit, time_s, failure, car_hash, mode_hash, source, device) "
+                  "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16)");
     ins.bind(1, recorded_at.empty() ? utcTimestamp() : recorded_at);
     ins.bind(2, std::string(ESPLAB_VERSION));
     ins.bind(3, r.manoeuvre);
@@ -178,6 +192,7 @@ int64_t LapBook::record(const RunResult& r, const std::string& source, const std
     ins.bind(13, r.car_hash);
     ins.bind(14, r.mode_hash);
     ins.bind(15, source);
+    ins.bind(16, r.device);
     ins.step();
     const int64_t id = sqlite3_last_insert_rowid(db_);
     Statement lap(db_, path_, "INSERT INTO laps (run_id, lap, lap_s) VALUES (?1, ?2, ?3)");
@@ -210,7 +225,7 @@ int64_t LapBook::record(const RunResult& r, const std::string& source, const std
 std::optional<StoredRun> LapBook::run(int64_t id) const {
   Statement q(db_, path_,
               "SELECT id, recorded_at, esplab_version, manoeuvre, track, mode, driver, aggressiveness, "
-              "completed, spun, cones_hit, time_s, failure, car_hash, mode_hash, source FROM runs WHERE id = ?1");
+              "completed, spun, cones_hit, time_s, failure, car_hash, mode_hash, source, device FROM runs WHERE id = ?1");
   q.bind(1, id);
   if (!q.step()) return std::nullopt;
   StoredRun s;
@@ -230,6 +245,7 @@ std::optional<StoredRun> LapBook::run(int64_t id) const {
   s.car_hash = q.text(13);
   s.mode_hash = q.text(14);
   s.source = q.text(15);
+  s.device = q.text(16);
   Statement laps(db_, path_, "SELECT lap_s FROM laps WHERE run_id = ?1 ORDER BY lap");
   laps.bind(1, id);
   while (laps.step()) s.laps_s.push_back(laps.real(0));
@@ -254,9 +270,9 @@ std::vector<BestLap> LapBook::bestLaps(const LapQuery& query) const {
   // so driver and date belong to the best lap itself. Laps of failed runs do not count.
   Statement q(db_, path_,
               "SELECT r.track, r.mode, MIN(l.lap_s), r.driver, r.aggressiveness, r.recorded_at, "
-              "r.esplab_version, COUNT(*) FROM laps l JOIN runs r ON r.id = l.run_id "
+              "r.esplab_version, COUNT(*), r.device FROM laps l JOIN runs r ON r.id = l.run_id "
               "WHERE r.completed = 1 AND (?1 = '' OR r.track = ?1) AND (?2 = '' OR r.mode = ?2) "
-              "GROUP BY r.track, r.mode ORDER BY r.track, MIN(l.lap_s), r.mode");
+              "GROUP BY r.track, r.mode, r.driver = 'human' ORDER BY r.track, MIN(l.lap_s), r.mode");
   q.bind(1, query.track);
   q.bind(2, query.mode);
   std::vector<BestLap> out;
@@ -271,6 +287,7 @@ std::vector<BestLap> LapBook::bestLaps(const LapQuery& query) const {
     b.recorded_at = q.text(5);
     b.esplab_version = q.text(6);
     b.laps = int(q.integer(7));
+    b.device = q.text(8);
     fastest.try_emplace(b.track, b.lap_s);  // rows come fastest first per track
     out.push_back(b);
   }

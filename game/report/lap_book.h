@@ -27,6 +27,7 @@ struct BestLap {
   std::string mode;
   double lap_s = 0;            // fastest lap [s]
   std::string driver;          // who drove it
+  std::string device;          // a human's input device ("keyboard", …); "" for scripted drivers
   double aggressiveness = 1;   // path driver's factor on that run [-]
   std::string recorded_at;     // ISO 8601 UTC
   std::string esplab_version;
@@ -38,6 +39,7 @@ struct BestLap {
 struct StoredRun {
   int64_t id = 0;
   std::string recorded_at, esplab_version, manoeuvre, track, mode, driver;
+  std::string device;  // "" for scripted drivers and books written before the column existed
   double aggressiveness = 1;
   bool completed = false, spun = false;
   int cones_hit = 0;
@@ -61,12 +63,14 @@ class LapBook {
   int64_t record(const RunResult& run, const std::string& source, const std::string& recorded_at = "");
   std::optional<StoredRun> run(int64_t id) const;
   int64_t runCount() const;
-  // Best lap per (track, mode), fastest first within a track, with the gap to the fastest mode.
+  // Best lap per (track, mode) and kind of driver (scripted, human), fastest first within a
+  // track, with the gap to the fastest: a person's laps stand beside the scripted ones.
   std::vector<BestLap> bestLaps(const LapQuery& query) const;
   const std::string& path() const { return path_; }
 
  private:
   void exec(const char* sql) const;
+  void addMissingColumns();
   std::string path_;
   sqlite3* db_ = nullptr;
 };

@@ -58,7 +58,8 @@ struct RunResult {
   std::string manoeuvre;
   std::string track;
   std::string mode;
-  std::string driver;            // "path", "open-loop", "replay", …
+  std::string driver;            // "path", "open-loop", "replay", "human" (esplab play), …
+  std::string device;            // a human driver's input device ("keyboard", an evdev name); "" if scripted
   double aggressiveness = 1.0;
   bool completed = false;        // the manoeuvre ran to its end without a failure
   bool spun = false;

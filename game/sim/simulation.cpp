@@ -109,6 +109,10 @@ DriverView Simulation::view() const {
 
 bool Simulation::step(const input::DriverCommand& raw) {
   if (!failure_.empty()) return false;
+  if (pending_mode_) {
+    controller_->setMode(*pending_mode_);
+    pending_mode_.reset();
+  }
   physics::Drivetrain& dt = vehicle_->drivetrain();
   const input::DriverCommand c = input::sanitize(raw, dt.maxGear());
   if (setup_.record_inputs) inputs_.push_back(c);  // bookkeeping only: no effect on the physics

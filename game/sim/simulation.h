@@ -44,6 +44,13 @@ class Simulation {
   // One tick with the driver's command. Returns false once the run has failed (blow-up).
   bool step(const input::DriverCommand& command);
 
+  // Switch the ESP mode while driving: the controller takes `mode` at the start of the next
+  // step(), so the switch falls on a tick boundary and a run with the same commands and the same
+  // switch ticks is bit-identical (esp::Controller::setMode keeps the estimator and schedule).
+  void requestMode(const esp::ModeSettings& mode) { pending_mode_ = mode; }
+  // The mode the controller runs now (a requested one once the next tick has begun).
+  const std::string& modeName() const { return controller_->mode().name; }
+
   DriverView view() const;
   const physics::VehicleState& state() const { return vehicle_->state(); }
   physics::Vehicle& vehicle() { return *vehicle_; }
@@ -94,6 +101,7 @@ class Simulation {
   std::string failure_;
   bool spun_ = false;
   int last_gear_request_ = 1;
+  std::optional<esp::ModeSettings> pending_mode_;  // applied at the next tick boundary
 };
 
 // FNV-1a of a file's bytes as hex ("" if unreadable): car and mode file hashes for the lap book.

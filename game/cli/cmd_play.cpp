@@ -1,0 +1,63 @@
+// `esplab play --track T --mode M`: drive the car in a window in real time (game/play/).
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "game/cli/commands.h"
+#include "game/play/keys.h"
+#include "game/play/player.h"
+
+namespace game {
+
+namespace {
+
+void parseWindowSize(const std::string& text, int& w, int& h) {
+  int a = 0, b = 0;
+  char x = 0, extra = 0;
+  if (std::sscanf(text.c_str(), "%d%c%d%c", &a, &x, &b, &extra) != 3 || x != 'x' || a < 16 ||
+      b < 16 || a > 7680 || b > 7680)
+    throw std::invalid_argument("--size '" + text + "': expected WIDTHxHEIGHT, 16..7680 px each");
+  w = a;
+  h = b;
+}
+
+}  // namespace
+
+void addPlayCommand(CLI::App& app, int& exit_code) {
+  auto* cmd = app.add_subcommand("play", "Drive the car yourself in a window, in real time (keyboard)");
+  auto o = std::make_shared<play::PlayOptions>();
+  auto size = std::make_shared<std::string>("1280x720");
+  std::string keys = "Keys:";
+  for (const std::string& line : play::keyHelpLines()) keys += "\n  " + line;
+  cmd->footer(keys + "\nEach completed lap goes into the lap book (driver human); the best lap's inputs are "
+              "saved as best-<track>-<mode>.csv beside it (or in --out) and replay with "
+              "`esplab run -m race --track T --mode M --replay FILE`.");
+  cmd->add_option("--track", o->session.track, "Track name (esplab tracks), track .json or circuit .csv")
+      ->capture_default_str();
+  cmd->add_option("--mode", o->session.mode, "ESP mode to start in (M switches while driving)")->capture_default_str();
+  cmd->add_option("--car", o->session.car, "Car file (default: the built-in 997 Carrera S)");
+  cmd->add_option("--device", o->device, "none (keyboard), auto or an evdev path (arrives with input/evdev)")
+      ->capture_default_str();
+  cmd->add_option("--mapping", o->mapping, "Mapping profile for --device (arrives with input/evdev)");
+  cmd->add_option("--size", *size, "Window size WIDTHxHEIGHT")->capture_default_str();
+  cmd->add_option("--camera", o->camera, "chase, onboard, trackside or top (C switches)")->capture_default_str();
+  cmd->add_option("--ghost", o->ghost, "best (this track and mode's saved best lap) or an input log: a transparent car");
+  cmd->add_option("--db", o->db_path, "Lap book (default: $XDG_DATA_HOME/esplab/laps.sqlite)");
+  cmd->add_flag("--no-lap-book", o->no_lap_book, "Do not store laps");
+  cmd->add_option("--out", o->out_dir, "Folder for the best lap's input log (default: the lap book's folder)");
+  // Test and benchmark hooks: documented in the README, not in --help.
+  cmd->add_option("--script-keys", o->script_keys, "")->group("");
+  cmd->add_option("--duration", o->duration_s, "")->group("");
+  cmd->add_option("--screenshot", o->screenshot, "")->group("");
+  cmd->add_option("--stats-json", o->stats_json, "")->group("");
+  cmd->callback([o, size, &exit_code] {
+    parseWindowSize(*size, o->window.width, o->window.height);
+    if (o->duration_s < 0) throw std::invalid_argument("--duration must be >= 0 seconds");
+    o->session.device = "keyboard";
+    exit_code = play::runPlay(*o, std::cout);
+  });
+}
+
+}  // namespace game
