@@ -17,7 +17,7 @@ FUZZ_BUILD ?= build-fuzz
 FUZZ_S ?= 60
 FUZZ_TARGETS := car mode track circuit_csv input_log
 
-.PHONY: deps build test test-sanitize run bench clean fuzz-deps fuzz fuzz-ci
+.PHONY: deps build test test-sanitize run bench play-bench clean fuzz-deps fuzz fuzz-ci
 
 deps:
 	@missing=$$(for p in $(DEB_PACKAGES); do \
@@ -50,6 +50,11 @@ run: build
 
 bench: build
 	./$(BUILD)/esplab bench
+
+# The play loop's real-time figures at 1280x720 under Xvfb (PLAY_S wall seconds).
+PLAY_S ?= 30
+play-bench: build
+	benchmarks/play_bench.sh $(BUILD) $(PLAY_S) out/play-bench
 
 fuzz-deps: deps
 	@missing=$$(for p in $(FUZZ_PACKAGES); do \

@@ -132,7 +132,7 @@ int runPlay(const PlayOptions& o, std::ostream& log) {
   std::string exit_reason = "quit key";
   {
     GlfwWindow window(o.window);
-    log << "play: " << window.description() << "\n";
+    log << "play: " << window.description() << std::endl;  // flushed: scripts wait for it
     bool show_help = false, quit = false, paused = false;
     size_t camera_index = 0;
     while (kCameras[camera_index] != *camera_mode) ++camera_index;

@@ -95,6 +95,47 @@ TEST(LapBook, BestLapsPerModeWithGaps) {
   EXPECT_EQ(only[0].mode, "abs-tcs");
 }
 
+TEST(LapBook, HumanLapsStandBesideScriptedOnesWithTheirDevice) {
+  const fs::path db = tempDb("human");
+  LapBook book(db.string());
+  book.record(raceRun("race", {91.0}), "run");
+  RunResult human = raceRun("race", {95.5});
+  human.driver = "human";
+  human.device = "keyboard";
+  const int64_t id = book.record(human, "play");
+  EXPECT_EQ(book.run(id)->device, "keyboard");
+  const auto best = book.bestLaps({});
+  ASSERT_EQ(best.size(), 2u);  // one row per kind of driver in the same mode
+  EXPECT_EQ(best[0].driver, "path");
+  EXPECT_EQ(best[0].device, "");
+  EXPECT_EQ(best[1].driver, "human");
+  EXPECT_EQ(best[1].device, "keyboard");
+  EXPECT_NEAR(best[1].gap_s, 4.5, 1e-9);
+}
+
+// A book written before the device column existed (the schema of esplab 0.x before play).
+TEST(LapBook, AnOldBookWithoutTheDeviceColumnStillOpens) {
+  const fs::path db = tempDb("old");
+  {
+    LapBook fresh(db.string());
+    fresh.record(raceRun("race", {92.0}), "run");
+  }
+  // Rebuild the runs table as it was: without `device`.
+  const std::string sql =
+      "sqlite3 '" + db.string() + "' \"CREATE TABLE old AS SELECT id, recorded_at, esplab_version, manoeuvre, track, "
+      "mode, driver, aggressiveness, completed, spun, cones_hit, time_s, failure, car_hash, mode_hash, source FROM runs; "
+      "PRAGMA foreign_keys=OFF; DROP TABLE runs; ALTER TABLE old RENAME TO runs;\" 2>/dev/null";
+  if (std::system(sql.c_str()) != 0) GTEST_SKIP() << "the sqlite3 shell is not installed";
+  LapBook book(db.string());
+  const auto best = book.bestLaps({});
+  ASSERT_EQ(best.size(), 1u);
+  EXPECT_EQ(best[0].device, "");
+  RunResult human = raceRun("race", {99.0});
+  human.driver = "human";
+  human.device = "keyboard";
+  EXPECT_EQ(book.run(book.record(human, "play"))->device, "keyboard");
+}
+
 TEST(LapBook, DefaultPathFollowsXdg) {
   const char* old = std::getenv("XDG_DATA_HOME");
   const std::string saved = old ? old : "";
