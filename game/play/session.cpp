@@ -218,12 +218,23 @@ void PlaySession::setGhost(const InputLog& log) {
       throw std::invalid_argument("ghost: the log was recorded on track " + log.header.track +
                                   ", this session drives " + settings_.track);
   }
-  ghost_mode_ = log.header.mode.empty() ? modes_.front() : esp::loadMode(log.header.mode);
-  ghost_log_ = log;
-  startGhost();
+  esp::ModeSettings mode = log.header.mode.empty() ? modes_.front() : esp::loadMode(log.header.mode);
+  if (sim_->tick() == 0) {  // nothing driven yet: the ghost starts with this run
+    ghost_mode_ = std::move(mode);
+    ghost_log_ = log;
+    startGhost();
+  } else {  // a ghost mid-run would not be in step: it takes over at the next start-line start
+    pending_ghost_ = log;
+    pending_ghost_mode_ = std::move(mode);
+  }
 }
 
 void PlaySession::startGhost() {
+  if (pending_ghost_) {
+    ghost_log_ = std::move(pending_ghost_);
+    ghost_mode_ = pending_ghost_mode_;
+    pending_ghost_.reset();
+  }
   ghost_.reset();
   ghost_tick_ = 0;
   // The ghost starts where its log started: only a start-line run is in step with it.

@@ -83,10 +83,10 @@ class PlaySession {
   // What an input log of a run started now in the current mode says about it (as runOnce).
   InputLogHeader header() const;
   // Replays `log` as a transparent ghost from every start-line start, in lockstep with the
-  // player's ticks. Throws std::invalid_argument if it was recorded on another manoeuvre or
+  // player's ticks: from now if the run has not ticked yet, else from the next start-line start. Throws std::invalid_argument if it was recorded on another manoeuvre or
   // track, or its mode cannot be loaded.
   void setGhost(const InputLog& log);
-  bool hasGhost() const { return ghost_log_.has_value(); }
+  bool hasGhost() const { return ghost_log_.has_value() || pending_ghost_.has_value(); }
 
   long long restarts() const { return restarts_; }
   long long modeSwitches() const { return mode_switches_; }
@@ -125,6 +125,8 @@ class PlaySession {
   std::unique_ptr<Simulation> ghost_;
   SnapshotBuilder ghost_snapshots_;
   size_t ghost_tick_ = 0;
+  std::optional<InputLog> pending_ghost_;  // takes over at the next start
+  esp::ModeSettings pending_ghost_mode_;
 };
 
 // Where the best lap's log of a track and mode is kept: DIR/best-<track>-<mode>.csv, with the

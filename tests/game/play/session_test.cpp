@@ -184,5 +184,20 @@ TEST(PlaySession, GhostRetracesItsLogInLockstep) {
   EXPECT_FALSE(session.ghostSnapshot());  // its log is over: hidden
 }
 
+TEST(PlaySession, AGhostSetMidRunWaitsForTheNextStart) {
+  TrackLibrary library;
+  PlaySession recorder(raceSettings(), library);
+  for (long long t = 0; t < 500; ++t) recorder.tick(weave(t));
+  const InputLog log{recorder.header(), recorder.sim().inputLog()};
+  PlaySession session(raceSettings(), library);
+  for (long long t = 0; t < 100; ++t) session.tick({});
+  session.setGhost(log);  // as --ghost best does on a new best lap
+  EXPECT_TRUE(session.hasGhost());
+  EXPECT_FALSE(session.ghostSnapshot());  // not mid-run: it would be out of step
+  session.restartAtStart();
+  session.tick({});
+  EXPECT_TRUE(session.ghostSnapshot());
+}
+
 }  // namespace
 }  // namespace game::play

@@ -113,23 +113,27 @@ TEST(LapBook, HumanLapsStandBesideScriptedOnesWithTheirDevice) {
   EXPECT_NEAR(best[1].gap_s, 4.5, 1e-9);
 }
 
-// A book written before the device column existed (the schema of esplab 0.x before play).
+// A book written before the device column existed: the runs table as esplab created it then.
 TEST(LapBook, AnOldBookWithoutTheDeviceColumnStillOpens) {
   const fs::path db = tempDb("old");
-  {
-    LapBook fresh(db.string());
-    fresh.record(raceRun("race", {92.0}), "run");
-  }
-  // Rebuild the runs table as it was: without `device`.
+  fs::create_directories(db.parent_path());
   const std::string sql =
-      "sqlite3 '" + db.string() + "' \"CREATE TABLE old AS SELECT id, recorded_at, esplab_version, manoeuvre, track, "
-      "mode, driver, aggressiveness, completed, spun, cones_hit, time_s, failure, car_hash, mode_hash, source FROM runs; "
-      "PRAGMA foreign_keys=OFF; DROP TABLE runs; ALTER TABLE old RENAME TO runs;\" 2>/dev/null";
+      "sqlite3 '" + db.string() + "' \"CREATE TABLE runs (id INTEGER PRIMARY KEY, recorded_at TEXT NOT NULL, "
+      "esplab_version TEXT NOT NULL, manoeuvre TEXT NOT NULL, track TEXT NOT NULL, mode TEXT NOT NULL, "
+      "driver TEXT NOT NULL, aggressiveness REAL NOT NULL, completed INTEGER NOT NULL, spun INTEGER NOT NULL, "
+      "cones_hit INTEGER NOT NULL, time_s REAL NOT NULL, failure TEXT NOT NULL, car_hash TEXT NOT NULL, "
+      "mode_hash TEXT NOT NULL, source TEXT NOT NULL); "
+      "CREATE TABLE laps (run_id INTEGER NOT NULL REFERENCES runs(id) ON DELETE CASCADE, lap INTEGER NOT NULL, "
+      "lap_s REAL NOT NULL, PRIMARY KEY (run_id, lap)); "
+      "INSERT INTO runs VALUES (1, '2026-01-01T00:00:00Z', 'old', 'race', 'race', 'race', 'path', 1, 1, 0, 0, "
+      "92, '', 'c', 'm', 'run'); INSERT INTO laps VALUES (1, 1, 92.0);\" 2>/dev/null";
   if (std::system(sql.c_str()) != 0) GTEST_SKIP() << "the sqlite3 shell is not installed";
   LapBook book(db.string());
   const auto best = book.bestLaps({});
   ASSERT_EQ(best.size(), 1u);
+  EXPECT_DOUBLE_EQ(best[0].lap_s, 92.0);
   EXPECT_EQ(best[0].device, "");
+  EXPECT_EQ(book.run(1)->device, "");
   RunResult human = raceRun("race", {99.0});
   human.driver = "human";
   human.device = "keyboard";
