@@ -33,7 +33,7 @@ void addPlayCommand(CLI::App& app, int& exit_code) {
   for (const std::string& line : play::keyHelpLines()) keys += "\n  " + line;
   cmd->footer(keys + "\nEach completed lap goes into the lap book (driver human); the best lap's inputs are "
               "saved as best-<track>-<mode>.csv beside it (or in --out) and replay with "
-              "`esplab run -m race --track T --mode M --replay FILE`.");
+              "`esplab run -m race --track T --mode M --replay FILE`.\n");
   cmd->add_option("--track", o->session.track, "Track name (esplab tracks), track .json or circuit .csv")
       ->capture_default_str();
   cmd->add_option("--mode", o->session.mode, "ESP mode to start in (M switches while driving)")->capture_default_str();
