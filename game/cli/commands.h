@@ -14,5 +14,6 @@ void addCompareCommand(CLI::App& app, int& exit_code);   // compare (game/cmd_co
 void addLapsCommand(CLI::App& app, int& exit_code);      // laps: the lap book (game/cmd_laps.cpp)
 void addCaptureCommand(CLI::App& app, int& exit_code);   // capture: frames of a run (game/cmd_capture.cpp)
 void addDevicesCommand(CLI::App& app, int& exit_code);   // devices: evdev wheels and pads (game/cmd_devices.cpp)
+void addPlayCommand(CLI::App& app, int& exit_code);      // play: drive in a window (game/cli/cmd_play.cpp)
 
 }  // namespace game

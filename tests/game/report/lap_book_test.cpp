@@ -95,6 +95,51 @@ TEST(LapBook, BestLapsPerModeWithGaps) {
   EXPECT_EQ(only[0].mode, "abs-tcs");
 }
 
+TEST(LapBook, HumanLapsStandBesideScriptedOnesWithTheirDevice) {
+  const fs::path db = tempDb("human");
+  LapBook book(db.string());
+  book.record(raceRun("race", {91.0}), "run");
+  RunResult human = raceRun("race", {95.5});
+  human.driver = "human";
+  human.device = "keyboard";
+  const int64_t id = book.record(human, "play");
+  EXPECT_EQ(book.run(id)->device, "keyboard");
+  const auto best = book.bestLaps({});
+  ASSERT_EQ(best.size(), 2u);  // one row per kind of driver in the same mode
+  EXPECT_EQ(best[0].driver, "path");
+  EXPECT_EQ(best[0].device, "");
+  EXPECT_EQ(best[1].driver, "human");
+  EXPECT_EQ(best[1].device, "keyboard");
+  EXPECT_NEAR(best[1].gap_s, 4.5, 1e-9);
+}
+
+// A book written before the device column existed: the runs table as esplab created it then.
+TEST(LapBook, AnOldBookWithoutTheDeviceColumnStillOpens) {
+  const fs::path db = tempDb("old");
+  fs::create_directories(db.parent_path());
+  const std::string sql =
+      "sqlite3 '" + db.string() + "' \"CREATE TABLE runs (id INTEGER PRIMARY KEY, recorded_at TEXT NOT NULL, "
+      "esplab_version TEXT NOT NULL, manoeuvre TEXT NOT NULL, track TEXT NOT NULL, mode TEXT NOT NULL, "
+      "driver TEXT NOT NULL, aggressiveness REAL NOT NULL, completed INTEGER NOT NULL, spun INTEGER NOT NULL, "
+      "cones_hit INTEGER NOT NULL, time_s REAL NOT NULL, failure TEXT NOT NULL, car_hash TEXT NOT NULL, "
+      "mode_hash TEXT NOT NULL, source TEXT NOT NULL); "
+      "CREATE TABLE laps (run_id INTEGER NOT NULL REFERENCES runs(id) ON DELETE CASCADE, lap INTEGER NOT NULL, "
+      "lap_s REAL NOT NULL, PRIMARY KEY (run_id, lap)); "
+      "INSERT INTO runs VALUES (1, '2026-01-01T00:00:00Z', 'old', 'race', 'race', 'race', 'path', 1, 1, 0, 0, "
+      "92, '', 'c', 'm', 'run'); INSERT INTO laps VALUES (1, 1, 92.0);\" 2>/dev/null";
+  if (std::system(sql.c_str()) != 0) GTEST_SKIP() << "the sqlite3 shell is not installed";
+  LapBook book(db.string());
+  const auto best = book.bestLaps({});
+  ASSERT_EQ(best.size(), 1u);
+  EXPECT_DOUBLE_EQ(best[0].lap_s, 92.0);
+  EXPECT_EQ(best[0].device, "");
+  EXPECT_EQ(book.run(1)->device, "");
+  RunResult human = raceRun("race", {99.0});
+  human.driver = "human";
+  human.device = "keyboard";
+  EXPECT_EQ(book.run(book.record(human, "play"))->device, "keyboard");
+}
+
 TEST(LapBook, DefaultPathFollowsXdg) {
   const char* old = std::getenv("XDG_DATA_HOME");
   const std::string saved = old ? old : "";
