@@ -38,9 +38,13 @@ void addPlayCommand(CLI::App& app, int& exit_code) {
       ->capture_default_str();
   cmd->add_option("--mode", o->session.mode, "ESP mode to start in (M switches while driving)")->capture_default_str();
   cmd->add_option("--car", o->session.car, "Car file (default: the built-in 997 Carrera S)");
-  cmd->add_option("--device", o->device, "none (keyboard), auto or an evdev path (arrives with input/evdev)")
+  cmd->add_option("--device", o->device,
+                  "none (keyboard), auto (the first wheel or pad), an evdev node /dev/input/eventN, or an evemu "
+                  "recording .ev played as the device")
       ->capture_default_str();
-  cmd->add_option("--mapping", o->mapping, "Mapping profile for --device (arrives with input/evdev)");
+  cmd->add_option("--mapping", o->mapping, "Mapping profile for --device (default: the preset for its vendor:product)");
+  cmd->add_option("--record-events", o->record_events,
+                  "Write the device's events as an evemu recording; `esplab run --events FILE` replays the run");
   cmd->add_option("--size", *size, "Window size WIDTHxHEIGHT")->capture_default_str();
   cmd->add_option("--camera", o->camera, "chase, onboard, trackside or top (C switches)")->capture_default_str();
   cmd->add_option("--ghost", o->ghost, "best (this track and mode's saved best lap) or an input log: a transparent car");

@@ -14,6 +14,7 @@
 
 #include "common/atomic_file.h"
 #include "common/units.h"
+#include "game/play/device_source.h"
 #include "game/play/script_keys.h"
 #include "game/report/lap_book.h"
 #include "render/camera.h"
@@ -84,11 +85,10 @@ std::optional<double> storedBest_s(const std::string& log_path) {
 }  // namespace
 
 int runPlay(const PlayOptions& o, std::ostream& log) {
-  if (!o.mapping.empty() || (o.device != "none" && o.device != "auto" && !o.device.empty()))
-    throw std::invalid_argument(
-        "--device/--mapping: device input arrives with input/evdev (issue 12); drive with the "
-        "keyboard (--device none)");
-  if (o.device == "auto") log << "play: --device auto: no device support built yet, driving with the keyboard\n";
+  const bool wants_device = !o.device.empty() && o.device != "none";
+  if (!o.mapping.empty() && !wants_device) throw std::invalid_argument("--mapping needs --device");
+  if (!o.record_events.empty() && !wants_device)
+    throw std::invalid_argument("--record-events needs --device (the keyboard has no evdev events)");
   const auto camera_mode = render::cameraModeFromName(o.camera);
   if (!camera_mode) throw std::invalid_argument("--camera must be chase, onboard, trackside or top");
   const std::vector<ScriptedKey> script = o.script_keys.empty() ? std::vector<ScriptedKey>{}
@@ -122,7 +122,30 @@ int runPlay(const PlayOptions& o, std::ostream& log) {
   ks.full_lock_wheel_rad = ks.steer_ratio * session.car().steering.max_road_wheel_deg * units::kPi / 180;
   ks.wheelbase_m = session.car().wheelbase_m;
   KeyboardSource keyboard(ks, o.session.step_s);
-  ControlSource& source = keyboard;
+  // --record-events goes to a temporary name, renamed into place when play ends: a recording is
+  // either whole or absent.
+  const std::string record_tmp = o.record_events.empty() ? "" : esplab::temporaryPathFor(o.record_events);
+  std::unique_ptr<std::ofstream> record_out;
+  if (!record_tmp.empty()) {
+    record_out = std::make_unique<std::ofstream>(record_tmp, std::ios::binary | std::ios::trunc);
+    if (!*record_out) throw esplab::WriteError(o.record_events, "cannot open for writing");
+  }
+  std::unique_ptr<DeviceSource> device;
+  if (wants_device) {
+    std::string device_note;
+    DeviceChoice choice{o.device, o.mapping, record_out.get(), ks.full_lock_wheel_rad};
+    try {
+      device = openDeviceSource(choice, [&session] { return session.sim().state().gear; }, device_note);
+    } catch (...) {
+      if (!record_tmp.empty()) std::remove(record_tmp.c_str());
+      throw;
+    }
+    log << "play: " << device_note << "\n";
+    if (device) session.setDevice(device->name());
+  }
+  DeviceWithKeyboard device_and_keys(device ? static_cast<ControlSource&>(*device) : keyboard, keyboard);
+  ControlSource& source = device ? static_cast<ControlSource&>(device_and_keys) : keyboard;
+  bool device_connected = true;
   SchedulerSettings sched_settings = o.scheduler;
   sched_settings.step_s = o.session.step_s;
   RealTimeScheduler scheduler(sched_settings);
@@ -194,6 +217,7 @@ int runPlay(const PlayOptions& o, std::ostream& log) {
                  " | M: next mode | H: keys",
              false);
         if (paused) note("PAUSED (P to resume)", true);
+        if (!device_connected) note("DEVICE DISCONNECTED: throttle off, brake held until it returns", true);
         if (now_s < behind_until_s)
           note("BEHIND REAL TIME: " + std::to_string(scheduler.ticksDropped()) + " ticks dropped so far", true);
         if (session.hasGhost()) note(session.ghostSnapshot() ? "ghost driving" : "ghost: lap over (R restarts it)", false);
@@ -242,6 +266,7 @@ int runPlay(const PlayOptions& o, std::ostream& log) {
         }
         for (long long i = 0; i < plan.ticks && !paused && !quit; ++i) {
           const input::ControlFrame f = source.sample(session.sim().tick(), session.sim().state().speed_mps);
+          device_connected = f.device_connected;
           handleLoopActions(f);
           if (quit) break;
           session.tick(f);
@@ -331,6 +356,17 @@ int runPlay(const PlayOptions& o, std::ostream& log) {
         {"mode", session.modeName()},
         {"window", {{"width", o.window.width}, {"height", o.window.height}}}};
     esplab::writeFileAtomic(o.stats_json, j.dump(2) + "\n");
+  }
+  if (record_out) {
+    record_out->flush();
+    const bool ok = bool(*record_out);
+    record_out.reset();
+    if (!ok) {
+      std::remove(record_tmp.c_str());
+      throw esplab::WriteError(o.record_events, "cannot write the recording");
+    }
+    esplab::commitTemporary(record_tmp, o.record_events);
+    log << "play: device events recorded in " << o.record_events << "\n";
   }
   return 0;
 }

@@ -18,8 +18,9 @@ struct PlayOptions {
   WindowSettings window;
   KeyboardSettings keyboard;  // the car's steering ratio and lock are filled in from the car
   SchedulerSettings scheduler;
-  std::string device = "none";  // "none" (keyboard), "auto", or an evdev path
+  std::string device = "none";  // "none" (keyboard), "auto", an evdev node or an evemu recording
   std::string mapping;          // mapping profile for a device
+  std::string record_events;    // write the device's events here (evemu format)
   std::string ghost;            // "", "best" or an input log file
   std::string db_path;          // lap book; "" = defaultLapBookPath()
   bool no_lap_book = false;

@@ -86,6 +86,8 @@ class PlaySession {
   // player's ticks: from now if the run has not ticked yet, else from the next start-line start. Throws std::invalid_argument if it was recorded on another manoeuvre or
   // track, or its mode cannot be loaded.
   void setGhost(const InputLog& log);
+  // The control source's name for the lap book's device column (a wheel's name, "keyboard").
+  void setDevice(std::string name) { settings_.device = std::move(name); }
   bool hasGhost() const { return ghost_log_.has_value() || pending_ghost_.has_value(); }
 
   long long restarts() const { return restarts_; }

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "render/image_io.h"
+#include "tests/input/evdev/samples.h"
 
 namespace {
 
@@ -88,6 +89,42 @@ TEST(PlaySmoke, ExitsCleanlyOnSigterm) {
   const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
   ASSERT_EQ(rc, 0) << text;
   EXPECT_EQ(readJson(d + "term.json")["exit_reason"], "SIGTERM") << text;
+}
+
+// An evemu recording of a G29 played as the device (--device FILE.ev): the same mapping path
+// as a live wheel. The throttle pedal (ABS_Z, 255 released, 0 floored) goes down at once and
+// is released at 2.5 s; the keyboard's Esc still quits. --record-events writes what play
+// applied, which must be a recording `esplab run --events` accepts.
+TEST(PlaySmoke, DrivesFromARecordedWheelAndRecordsItsEvents) {
+  requireXvfb();
+  const std::string d = dir();
+  {
+    std::ofstream ev(d + "wheel.ev");
+    ev << samples::kG29Description
+       << "E: 1000.000000 0003 0000 32768\nE: 1000.000000 0003 0001 255\nE: 1000.000000 0003 0002 0\n"
+          "E: 1000.000000 0003 0005 255\nE: 1000.000000 0000 0000 0000\n"
+          "E: 1002.500000 0003 0002 255\nE: 1002.500000 0000 0000 0000\n";
+    std::ofstream keys(d + "esc.txt");
+    keys << "4.0 esc down\n";
+  }
+  std::filesystem::remove(d + "applied.ev");
+  const std::string cmd = kXvfb + kEsplab + " play --track race --mode normal --size 320x180 --no-lap-book --out " +
+                          d + " --device " + d + "wheel.ev --record-events " + d + "applied.ev --script-keys " + d +
+                          "esc.txt --stats-json " + d + "wheel.json --duration 60 > " + d + "wheel.log 2>&1";
+  const int rc = exitCode(std::system(cmd.c_str()));
+  std::ifstream log(d + "wheel.log");
+  const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+  ASSERT_EQ(rc, 0) << text;
+  EXPECT_NE(text.find("Logitech G29"), std::string::npos) << "the G29 preset was not chosen\n" << text;
+  const nlohmann::json s = readJson(d + "wheel.json");
+  EXPECT_EQ(s["exit_reason"], "quit key") << text;
+  EXPECT_GT(s["max_speed_kmh"].get<double>(), 62.0) << "the recorded throttle did not drive: " << s.dump();
+  ASSERT_TRUE(std::filesystem::exists(d + "applied.ev")) << text;
+  const std::string replay = kEsplab + " run -m race --track race --mode normal --no-lap-book --events " + d +
+                             "applied.ev --json " + d + "replay.json > " + d + "replay.log 2>&1";
+  const int rrc = exitCode(std::system(replay.c_str()));
+  EXPECT_NE(rrc, 2) << "esplab run --events refused play's recording";
+  EXPECT_TRUE(std::filesystem::exists(d + "replay.json"));
 }
 
 }  // namespace
