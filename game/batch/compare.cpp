@@ -3,6 +3,8 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
+#include <random>
 #include <charconv>
 #include <chrono>
 #include <cmath>
@@ -440,6 +442,20 @@ CompareSummary runCompare(const CompareSettings& settings, TrackLibrary& library
   summary.out_dir = dir.string();
   fs::create_directories(dir / "runs");
   removeStaleTemporaries(dir);
+  // Names this batch in the lap book (batch_key); a resumed batch keeps the id it started with.
+  const fs::path batch_id_file = dir / "batch-id";
+  std::string batch_id;
+  if (!settings.resume_dir.empty() && fs::exists(batch_id_file)) {
+    batch_id = readFile(batch_id_file);
+    while (!batch_id.empty() && std::isspace(static_cast<unsigned char>(batch_id.back()))) batch_id.pop_back();
+  }
+  if (batch_id.empty()) {
+    std::random_device rd;
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%s-%08x%08x", utcTimestamp().c_str(), rd(), rd());
+    batch_id = buf;
+    esplab::writeFileAtomic(batch_id_file.string(), batch_id + "\n");
+  }
   const bool telemetry = settings.telemetry_hz > 0;
 
   std::vector<RunRecord> records(matrix.size());
@@ -542,17 +558,22 @@ CompareSummary runCompare(const CompareSettings& settings, TrackLibrary& library
               writeTelemetryMat((dir / "mat" / (rec.spec.id + ".mat")).string(), rec.telemetry,
                                 rec.spec.id + " (" + rec.spec.label + ")");
           }
-          json full = rec.result;
-          full["timing"] = rec.timing;
-          // Written last: its presence tells --resume that every file of this run is complete.
-          esplab::writeFileAtomic((dir / "runs" / (rec.spec.id + ".json")).string(), full.dump(2) + "\n");
         }
+        // The lap book before the marker, keyed by batch and run: killed between the two, the
+        // run is done again on --resume and the book keeps its first row, so each run is in the
+        // book exactly once.
         if (book) {
           std::lock_guard<std::mutex> lock(book_mutex);
           r.telemetry.clear();
           if (r.manoeuvre.empty()) r.manoeuvre = rec.spec.settings.manoeuvre;
           if (r.mode.empty()) r.mode = rec.spec.settings.mode;
-          book->record(r, "compare");
+          book->record(r, "compare", "", batch_id + "/" + rec.spec.id);
+        }
+        if (!threw) {
+          json full = rec.result;
+          full["timing"] = rec.timing;
+          // Written last: its presence tells --resume that every file of this run is complete.
+          esplab::writeFileAtomic((dir / "runs" / (rec.spec.id + ".json")).string(), full.dump(2) + "\n");
         }
       } catch (const esplab::WriteError& e) {
         write_error = rec.spec.id + ": " + e.what();

@@ -30,6 +30,7 @@ class Statement {
   void bind(int i, int64_t v) { check(sqlite3_bind_int64(stmt_, i, v)); }
   void bind(int i, int v) { check(sqlite3_bind_int(stmt_, i, v)); }
   void bind(int i, bool v) { check(sqlite3_bind_int(stmt_, i, v ? 1 : 0)); }
+  void bindNull(int i) { check(sqlite3_bind_null(stmt_, i)); }
   // true while rows come.
   bool step() {
     const int rc = sqlite3_step(stmt_);
@@ -78,7 +79,9 @@ CREATE TABLE IF NOT EXISTS runs (
   car_hash TEXT NOT NULL,
   mode_hash TEXT NOT NULL,
   source TEXT NOT NULL,           -- compare, run, play
-  device TEXT NOT NULL DEFAULT '' -- a human's input device (play); added later, see addMissingColumns
+  device TEXT NOT NULL DEFAULT '', -- a human's input device (play); added later, see addMissingColumns
+  batch_key TEXT                  -- compare: "<batch id>/<run id>", one row per run however often
+                                  -- a killed batch is resumed; NULL elsewhere (added later too)
 );
 CREATE TABLE IF NOT EXISTS laps (
   run_id INTEGER NOT NULL REFERENCES runs(id) ON DELETE CASCADE,
@@ -150,13 +153,17 @@ LapBook::LapBook(const std::string& path) : path_(path) {
 // A book written before a column existed gets it (with its default), so old books still open
 // and old rows read as scripted runs.
 void LapBook::addMissingColumns() {
-  bool has_device = false;
+  bool has_device = false, has_batch_key = false;
   {
     Statement q(db_, path_, "PRAGMA table_info(runs)");
-    while (q.step())
+    while (q.step()) {
       if (q.text(1) == "device") has_device = true;
+      if (q.text(1) == "batch_key") has_batch_key = true;
+    }
   }  // finalised before the ALTER
   if (!has_device) exec("ALTER TABLE runs ADD COLUMN device TEXT NOT NULL DEFAULT ''");
+  if (!has_batch_key) exec("ALTER TABLE runs ADD COLUMN batch_key TEXT");
+  exec("CREATE UNIQUE INDEX IF NOT EXISTS runs_batch_key ON runs(batch_key) WHERE batch_key IS NOT NULL");
 }
 
 LapBook::~LapBook() { sqlite3_close(db_); }
@@ -170,13 +177,24 @@ void LapBook::exec(const char* sql) const {
   }
 }
 
-int64_t LapBook::record(const RunResult& r, const std::string& source, const std::string& recorded_at) {
+int64_t LapBook::record(const RunResult& r, const std::string& source, const std::string& recorded_at,
+                        const std::string& batch_key) {
   exec("BEGIN IMMEDIATE");
   try {
+    if (!batch_key.empty()) {
+      // Already stored by an earlier, killed invocation of the same batch: keep that row.
+      Statement q(db_, path_, "SELECT id FROM runs WHERE batch_key = ?1");
+      q.bind(1, batch_key);
+      if (q.step()) {
+        const int64_t id = q.integer(0);
+        exec("COMMIT");
+        return id;
+      }
+    }
     Statement ins(db_, path_,
                   "INSERT INTO runs (recorded_at, esplab_version, manoeuvre, track, mode, driver, "
-                  "aggressiveness, completed, spun, cones_hit, time_s, failure, car_hash, mode_hash, source, device) "
-                  "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16)");
+                  "aggressiveness, completed, spun, cones_hit, time_s, failure, car_hash, mode_hash, source, device, "
+                  "batch_key) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17)");
     ins.bind(1, recorded_at.empty() ? utcTimestamp() : recorded_at);
     ins.bind(2, std::string(ESPLAB_VERSION));
     ins.bind(3, r.manoeuvre);
@@ -193,6 +211,11 @@ int64_t LapBook::record(const RunResult& r, const std::string& source, const std
     ins.bind(14, r.mode_hash);
     ins.bind(15, source);
     ins.bind(16, r.device);
+    if (batch_key.empty()) {
+      ins.bindNull(17);
+    } else {
+      ins.bind(17, batch_key);
+    }
     ins.step();
     const int64_t id = sqlite3_last_insert_rowid(db_);
     Statement lap(db_, path_, "INSERT INTO laps (run_id, lap, lap_s) VALUES (?1, ?2, ?3)");

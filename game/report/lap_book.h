@@ -60,7 +60,11 @@ class LapBook {
 
   // Stores one run with its laps and sectors in one transaction; returns its id. `source` says
   // where it came from ("compare", "run", "play"); `recorded_at` "" = now.
-  int64_t record(const RunResult& run, const std::string& source, const std::string& recorded_at = "");
+  // `batch_key` (compare: "<batch id>/<run id>") makes the record idempotent: a second record
+  // with the same key returns the first one's id and stores nothing, so a batch killed after
+  // storing a run and resumed stores it once.
+  int64_t record(const RunResult& run, const std::string& source, const std::string& recorded_at = "",
+                 const std::string& batch_key = "");
   std::optional<StoredRun> run(int64_t id) const;
   int64_t runCount() const;
   // Best lap per (track, mode) and kind of driver (scripted, human), fastest first within a

@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "game/report/lap_book.h"
 #include "tests/game/cli/cli_runner.h"
 
 namespace {
@@ -29,7 +30,7 @@ std::string slurp(const fs::path& p) {
 
 // Small but not instant: 6 brake stops, 6 accelerations and 3 skid-pad laps with telemetry,
 // .mat files and plots, one job, so a kill lands in runs, in plots and between files.
-const std::string kBatch = "compare --manoeuvres brake,accel,skidpad --quick --jobs 1 -q --no-lap-book";
+const std::string kBatch = "compare --manoeuvres brake,accel,skidpad --quick --jobs 1 -q";
 
 std::vector<fs::path> temporaries(const fs::path& dir) {
   std::vector<fs::path> found;
@@ -51,7 +52,7 @@ void expectWholeMarkers(const fs::path& dir) {
 const std::string& uninterruptedResults() {
   static const std::string results = [] {
     const fs::path dir = cli_test::tempDir("crash_reference");
-    const Outcome o = esplab(kBatch + " --out " + (dir / "out").string());
+    const Outcome o = esplab(kBatch + " --no-lap-book --out " + (dir / "out").string());
     EXPECT_EQ(o.code, 0) << o.output;
     return slurp(dir / "out" / "results.json");
   }();
@@ -62,13 +63,14 @@ TEST(CrashSafety, KilledAndResumedBatchEqualsAnUninterruptedOne) {
   const std::string& reference = uninterruptedResults();
   ASSERT_FALSE(reference.empty());
   const fs::path out = cli_test::tempDir("crash_killed") / "out";
+  const std::string db = " --db " + (out.parent_path() / "laps.sqlite").string();
   // Kill moments [s]: early in the first runs, then deeper into each resumed batch.
   const std::vector<double> kill_after_s = {0.4, 0.9, 0.6, 1.3};
   bool first = true;
   int killed = 0;
   for (double t : kill_after_s) {
-    const std::string args = first ? kBatch + " --out " + out.string()
-                                   : kBatch + " --resume " + out.string();
+    const std::string args = first ? kBatch + db + " --out " + out.string()
+                                   : kBatch + db + " --resume " + out.string();
     first = !fs::exists(out);
     const Outcome o = cli_test::shell("timeout -s KILL " + std::to_string(t) + " " +
                                       cli_test::binary() + " " + args);
@@ -76,9 +78,12 @@ TEST(CrashSafety, KilledAndResumedBatchEqualsAnUninterruptedOne) {
     if (fs::exists(out)) expectWholeMarkers(out);
   }
   EXPECT_GE(killed, 2) << "the batch finished before most kills: the test would prove little";
-  const Outcome last = esplab(kBatch + " --resume " + out.string());
+  const Outcome last = esplab(kBatch + db + " --resume " + out.string());
   ASSERT_EQ(last.code, 0) << last.output;
   EXPECT_EQ(slurp(out / "results.json"), reference) << "results.json differs after kills";
+  // Each of the 15 runs is in the lap book once, however many times it was started.
+  EXPECT_EQ(game::LapBook((out.parent_path() / "laps.sqlite").string()).runCount(),
+            static_cast<int64_t>(nlohmann::json::parse(reference).size()));
   EXPECT_TRUE(temporaries(out).empty()) << temporaries(out).front();
 }
 
@@ -117,6 +122,25 @@ TEST(CrashSafety, FullDiskStopsWithExit2AndResumeFinishes) {
   const fs::path fresh = base / "fresh";
   ASSERT_EQ(esplab(batch + " --out " + fresh.string()).code, 0);
   EXPECT_EQ(slurp(saved / "results.json"), slurp(fresh / "results.json"));
+}
+
+}  // namespace
+
+namespace {
+
+// Two batches writing one lap book at once (SQLite's busy timeout serialises them): both
+// finish, and the book has every run of both exactly once.
+TEST(CrashSafety, TwoComparesShareOneLapBook) {
+  const fs::path base = cli_test::tempDir("two_writers");
+  const std::string db = (base / "laps.sqlite").string();
+  const std::string batch = "compare --manoeuvres brake,accel --quick --no-plots --no-mat --jobs 1 -q --db " + db;
+  const Outcome both = cli_test::shell("(" + cli_test::binary() + " " + batch + " --out " + (base / "a").string() +
+                                       " > /dev/null & " + cli_test::binary() + " " + batch + " --out " +
+                                       (base / "b").string() + " > /dev/null & wait %1; a=$?; wait %2; b=$?; " +
+                                       "echo \"exits $a $b\")");
+  EXPECT_NE(both.output.find("exits 0 0"), std::string::npos) << both.output;
+  const size_t runs = nlohmann::json::parse(slurp(base / "a" / "results.json")).size();
+  EXPECT_EQ(game::LapBook(db).runCount(), static_cast<int64_t>(2 * runs));
 }
 
 }  // namespace

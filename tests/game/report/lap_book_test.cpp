@@ -36,6 +36,21 @@ RunResult raceRun(const std::string& mode, std::vector<double> laps, double aggr
   return r;
 }
 
+// A batch killed after storing a run and resumed stores it again with the same batch key: the
+// book keeps the first row (same id) and adds nothing, laps included.
+TEST(LapBook, BatchKeyStoresARunOnce) {
+  LapBook book(tempDb("batch_key").string());
+  const RunResult r = raceRun("race", {91.5});
+  const int64_t first = book.record(r, "compare", "", "batch-1/race-race-a1.08");
+  EXPECT_EQ(book.record(r, "compare", "", "batch-1/race-race-a1.08"), first);
+  EXPECT_EQ(book.runCount(), 1);
+  EXPECT_NE(book.record(r, "compare", "", "batch-2/race-race-a1.08"), first);  // another batch
+  book.record(r, "run");  // no key: every record is a new row
+  book.record(r, "run");
+  EXPECT_EQ(book.runCount(), 4);
+  EXPECT_EQ(book.run(first)->laps_s.size(), 1u);
+}
+
 TEST(LapBook, InsertAndReadBack) {
   const fs::path db = tempDb("roundtrip");
   {
