@@ -72,7 +72,7 @@ fuzz: fuzz-deps
 	cmake --build $(FUZZ_BUILD) -j $(JOBS)
 	FUZZ_S=$(FUZZ_S) fuzz/run $(FUZZ_BUILD) $(FUZZ_TARGETS)
 
-# A 50-lap race stint in one world (tests/game/manoeuvres/race_stint_test.cpp; the suite runs 6).
+# A 50-lap race stint in one world (tests/game/manoeuvres/race_stint_test.cpp; the suite runs 4).
 SOAK_LAPS ?= 50
 soak: build
 	ESPLAB_SOAK_LAPS=$(SOAK_LAPS) ./$(BUILD)/tests/game_manoeuvres_tests --gtest_filter='RaceStint.*'

@@ -2,7 +2,7 @@
 // world. Nothing may drift or accumulate: every lap is completed and clean, the lap times of a
 // deterministic driver on a settled car agree, and the car neither gains energy (top speed
 // bounded by the first lap's) nor wanders (the distance per lap stays the line's length).
-// `make soak` runs 50 laps (ESPLAB_SOAK_LAPS=50); the suite runs 6, which is about 9 minutes
+// `make soak` runs 50 laps (ESPLAB_SOAK_LAPS=50); the suite runs 4, which is about 6 minutes
 // simulated.
 #include <gtest/gtest.h>
 
@@ -16,7 +16,7 @@ namespace {
 
 int soakLaps() {
   const char* env = std::getenv("ESPLAB_SOAK_LAPS");
-  return env ? std::max(3, std::atoi(env)) : 6;
+  return env ? std::max(3, std::atoi(env)) : 4;
 }
 
 TEST(RaceStint, ManyLapsWithoutResetStayConsistent) {

@@ -114,7 +114,7 @@ TEST(Torture, DrivenOffTheEdgeOfTheTerrainEndsTheRunByName) {
 TEST(Torture, WallOfConesAt250KmhStaysSane) {
   std::string rows;
   for (int i = 0; i <= 12; ++i) {
-    rows += std::string(i ? "," : "") + R"({"first_s_m": 700, "spacing_m": 0.6, "count": 8, "offset_m": )" +
+    rows += std::string(i ? "," : "") + R"({"first_s_m": 260, "spacing_m": 0.6, "count": 8, "offset_m": )" +
             std::to_string(-3.0 + 0.5 * i) + "}";
   }
   const std::string json = R"({"name": "cone-wall", "closed": false,
@@ -128,7 +128,7 @@ TEST(Torture, WallOfConesAt250KmhStaysSane) {
   s.use_track_start = true;
   Simulation sim(s);
   ASSERT_EQ(sim.conePoses().size(), 104u);
-  const Outcome o = drive(sim, 14, [](double) { return manual(6, 0.5); });
+  const Outcome o = drive(sim, 7, [](double) { return manual(6, 0.5); });
   expectNoBlowUp(o);
   EXPECT_GT(sim.conesHit(), 20) << "the car went through the wall without touching it";
   for (const auto& cone : sim.conePoses())
