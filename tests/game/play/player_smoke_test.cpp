@@ -32,7 +32,12 @@ std::string dir() {
   return d;
 }
 
-const std::string kEsplab = std::string(ESPLAB_BINARY_DIR) + "/esplab";
+// Leak checking is off for the windowed child only: GLFW's teardown terminates the EGL display,
+// Mesa then unloads its driver, and LeakSanitizer reports that driver's allocations from an
+// "<unknown module>" no suppression can name (the headless renderer avoids it by never
+// terminating its display). Play's own code is leak-checked in-process by the session,
+// keyboard and scheduler tests; ASan and UBSan errors still fail this test.
+const std::string kEsplab = "env ASAN_OPTIONS=detect_leaks=0 " + std::string(ESPLAB_BINARY_DIR) + "/esplab";
 const std::string kXvfb = "xvfb-run -a -s '-screen 0 1280x720x24' ";
 
 int exitCode(int status) { return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status); }
