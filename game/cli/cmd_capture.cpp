@@ -6,6 +6,7 @@
 
 #include "game/capture/capture.h"
 #include "game/cli/commands.h"
+#include "game/cli/window_size.h"
 #include "game/cli/json_output.h"
 #include "game/manoeuvres/manoeuvre.h"
 
@@ -26,17 +27,6 @@ double parseTime_s(const std::string& text, const std::string& option) {
   if (used == 0 || !(unit.empty() || unit == "s" || unit == "ms") || !(v >= 0))
     throw std::invalid_argument(option + " '" + text + "': expected a time >= 0 like 12.5s");
   return unit == "ms" ? v / 1000 : v;
-}
-
-// "1280x720" → width, height, each 16..7680 px.
-void parseSize(const std::string& text, int& w, int& h) {
-  int a = 0, b = 0;
-  char x = 0, extra = 0;
-  if (std::sscanf(text.c_str(), "%d%c%d%c", &a, &x, &b, &extra) != 3 || x != 'x' || a < 16 ||
-      b < 16 || a > 7680 || b > 7680)
-    throw std::invalid_argument("--size '" + text + "': expected WIDTHxHEIGHT, 16..7680 px each");
-  w = a;
-  h = b;
 }
 
 }  // namespace
@@ -90,7 +80,7 @@ void addCaptureCommand(CLI::App& app, int& exit_code) {
       throw std::invalid_argument("--camera '" + o->camera +
                                   "': expected chase, onboard, trackside or top");
     cs.render.camera.mode = *camera;
-    parseSize(o->size, cs.render.frame.width, cs.render.frame.height);
+    parseWindowSize(o->size, cs.render.frame.width, cs.render.frame.height);
     if (o->fps < 1 || o->fps > 1000)
       throw std::invalid_argument("--fps " + std::to_string(o->fps) + ": expected 1..1000");
     if (o->msaa < 0 || o->msaa > 16)

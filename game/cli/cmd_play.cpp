@@ -7,23 +7,10 @@
 
 #include "game/cli/commands.h"
 #include "game/play/keys.h"
+#include "game/cli/window_size.h"
 #include "game/play/player.h"
 
 namespace game {
-
-namespace {
-
-void parseWindowSize(const std::string& text, int& w, int& h) {
-  int a = 0, b = 0;
-  char x = 0, extra = 0;
-  if (std::sscanf(text.c_str(), "%d%c%d%c", &a, &x, &b, &extra) != 3 || x != 'x' || a < 16 ||
-      b < 16 || a > 7680 || b > 7680)
-    throw std::invalid_argument("--size '" + text + "': expected WIDTHxHEIGHT, 16..7680 px each");
-  w = a;
-  h = b;
-}
-
-}  // namespace
 
 void addPlayCommand(CLI::App& app, int& exit_code) {
   auto* cmd = app.add_subcommand("play", "Drive the car yourself in a window, in real time (keyboard)");

@@ -16,37 +16,27 @@ struct Outcome {
   std::string output;  // stdout, and stderr too unless the caller asked for stdout only
 };
 
+inline std::string binary() { return std::string(ESPLAB_BINARY_DIR) + "/esplab"; }
+
+// Any shell command line (for `timeout`, `unshare`, pipes); with_stderr=false drops stderr.
+inline Outcome shell(const std::string& command, bool with_stderr = true) {
+  Outcome o;
+  FILE* p = popen((command + (with_stderr ? " 2>&1" : " 2>/dev/null")).c_str(), "r");
+  if (!p) return o;
+  char buf[4096];
+  size_t n;
+  while ((n = fread(buf, 1, sizeof buf, p)) > 0) o.output.append(buf, n);
+  const int status = pclose(p);
+  o.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return o;
+}
+
 // `env` is prepended to the command line ("A=1 B=2"); with_stderr=false drops stderr, so
 // `output` can be parsed as the JSON a command printed to stdout.
 inline Outcome esplab(const std::string& args, const std::string& env = "",
                       bool with_stderr = true) {
-  const std::string cmd = env + " " + std::string(ESPLAB_BINARY_DIR) + "/esplab " + args +
-                          (with_stderr ? " 2>&1" : " 2>/dev/null");
-  Outcome o;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return o;
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) o.output.append(buf, n);
-  const int status = pclose(p);
-  o.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return o;
+  return shell(env + " " + binary() + " " + args, with_stderr);
 }
-
-// Any shell command line (for `timeout`, `unshare`, pipes); same Outcome.
-inline Outcome shell(const std::string& command) {
-  Outcome o;
-  FILE* p = popen((command + " 2>&1").c_str(), "r");
-  if (!p) return o;
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) o.output.append(buf, n);
-  const int status = pclose(p);
-  o.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return o;
-}
-
-inline std::string binary() { return std::string(ESPLAB_BINARY_DIR) + "/esplab"; }
 
 // `esplab run` stores every run in the lap book: point the default at a private folder before any
 // test starts the binary, so no test writes to the user's own lap book (tests that look at the
