@@ -1,6 +1,7 @@
 #include "esp/abs.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace esp {
 
@@ -16,12 +17,15 @@ void Abs::reset() {
   buildup_margin_ = {};
 }
 
+// One wheel's phase sequence (production threshold law, Bosch: pressure hold on -a, release on
+// the slip threshold, hold on +a, fast then stepped re-apply up to the learnt lock-up pressure).
 void Abs::stepWheel(WheelState& w, double request, double slip, double rim_accel, double mu,
                     double dt) const {
   // The slip at a tyre's force peak falls with the friction (snow and ice peak at a few per
-  // cent): the slip thresholds shrink with the friction estimate, to 60 % of their dry value.
+  // cent: slip stiffness ~ mu^0.6, peak force ~ mu, so the peak slip ~ mu^0.4): the slip
+  // thresholds follow the friction estimate.
   AbsSettings s = settings_;
-  const double scale = std::clamp(0.6 + 0.4 * (mu - 0.3) / 0.3, 0.6, 1.0);
+  const double scale = std::pow(std::clamp(mu, 0.08, 1.0), 0.4);
   s.slip_release *= scale;
   s.slip_reapply *= scale;
   const double decel = -rim_accel;
@@ -29,59 +33,81 @@ void Abs::stepWheel(WheelState& w, double request, double slip, double rim_accel
     w.phase = p;
     w.phase_time_s = 0;
   };
-  auto lockUp = [&](AbsPhase p) {
-    w.lock_pressure = w.modelled;
-    enter(p);
-  };
-  auto reapplyPhase = [&] {
-    return w.command < s.fast_rise_fraction * w.lock_pressure ? AbsPhase::kIncrease
-                                                              : AbsPhase::kSlowReapply;
-  };
+  // The pressure where the wheel starts to run away is this surface's lock-up pressure: learnt
+  // each cycle, it sets the re-apply level and the rates of the next one.
+  auto learn = [&] { w.lock_pressure = std::max(0.02, std::min(w.modelled, request)); };
   w.phase_time_s += dt;
 
   switch (w.phase) {
     case AbsPhase::kInactive:
       w.command = request;
-      if (slip > s.slip_release || (decel > s.wheel_decel_threshold_mps2 && slip > 0.02)) {
-        // Start from the pressure the wheel has now, not from the (lagging) request.
+      if (slip > s.slip_release) {
+        learn();
+        w.command = std::min(w.modelled, request);  // from the pressure the wheel has now
+        w.satisfied_s = 0;
+        enter(AbsPhase::kDecrease);
+      } else if (decel > s.wheel_decel_threshold_mps2 && slip > 0.02) {
+        // Not yet a lock-up: hold and watch; the pressure reached is no lock-up pressure.
+        w.lock_pressure = request;
         w.command = std::min(w.modelled, request);
         w.satisfied_s = 0;
-        lockUp(slip > s.slip_release ? AbsPhase::kDecrease : AbsPhase::kHold);
+        w.recovering = false;
+        enter(AbsPhase::kHold);  // phase 2: hold on -a
       }
       break;
     case AbsPhase::kHold:
-      if (slip > s.slip_release && rim_accel < s.wheel_accel_threshold_mps2) {
-        enter(AbsPhase::kDecrease);
-      } else if (decel < s.wheel_decel_threshold_mps2 &&
-                 (slip < s.slip_reapply ||
-                  (w.phase_time_s >= s.hold_time_s && rim_accel < s.wheel_accel_threshold_mps2))) {
-        // Wheel stable again (recovered, or neither diving nor still spinning up): re-apply.
-        enter(reapplyPhase());
+      if (!w.recovering) {
+        // Phase 2: the wheel dives; release once it passes the slip threshold, re-apply in
+        // steps if it stops diving first.
+        if (slip > s.slip_release) {
+          enter(AbsPhase::kDecrease);
+        } else if (decel < s.wheel_decel_threshold_mps2) {
+          enter(AbsPhase::kIncrease);  // fast up to a share of the lock-up pressure, then steps
+        }
+      } else {
+        // Phase 4: the wheel spins back up (+a); hold until it has.
+        if (slip > s.slip_release && rim_accel < s.wheel_accel_threshold_mps2 &&
+            w.phase_time_s >= s.hold_time_s) {
+          enter(AbsPhase::kDecrease);  // not recovering: less grip than the last cycle had
+        } else if (rim_accel < s.wheel_accel_threshold_mps2 || slip < s.slip_reapply) {
+          enter(AbsPhase::kIncrease);
+        }
       }
       break;
     case AbsPhase::kDecrease:
-      // Rates are shares of the lock-up pressure, so a cycle looks the same on ice and on dry
-      // asphalt (the lock-up pressure scales with mu). Start from the modelled pressure: the
-      // command must not run ahead of the lagging wheel pressure into an empty brake.
-      w.command = std::max(
-          0.0, std::min(w.command, w.modelled) - s.pressure_drop_per_s * w.lock_pressure * dt);
-      // A wheel that has stopped diving (rim no longer decelerating) after a full decrease
-      // burst is rolling again even if the slip estimate still says otherwise (a speed
-      // reference a little high): hold and re-apply rather than leave the brake empty.
+      // Phase 3: release until the wheel stops decelerating (-a gone) and spins up (+a).
+      // Rates are shares of the lock-up pressure, so a cycle looks the same on every surface.
+      // A wheel far past the threshold (the first cycle on low friction, a step to ice) is
+      // emptied faster: past twice the threshold the rate grows with the square of the slip (to 9x).
+      {
+        const double depth = std::clamp(slip / (2 * s.slip_release), 1.0, 3.0);
+        w.command = std::max(0.0, std::min(w.command, w.modelled) -
+                                      s.pressure_drop_per_s * depth * depth * w.lock_pressure * dt);
+      }
       if (rim_accel > s.wheel_accel_threshold_mps2 || slip < s.slip_reapply ||
-          (w.phase_time_s > s.max_decrease_time_s && rim_accel > -1.0))
+          (w.phase_time_s > s.max_decrease_time_s && rim_accel > -1.0)) {
+        w.recovering = true;
         enter(AbsPhase::kHold);
+      }
       break;
     case AbsPhase::kIncrease:
-    case AbsPhase::kSlowReapply: {
-      const bool fast = w.command < s.fast_rise_fraction * w.lock_pressure;
-      w.phase = fast ? AbsPhase::kIncrease : AbsPhase::kSlowReapply;
-      w.command +=
-          (fast ? s.pressure_fast_rise_per_s : s.pressure_slow_rise_per_s) * w.lock_pressure * dt;
+      // Phase 5: a fast rise back to a share of the learnt lock-up pressure.
+      w.command = std::max(w.command, std::min(w.command + s.pressure_fast_rise_per_s * w.lock_pressure * dt,
+                                               s.fast_rise_fraction * w.lock_pressure));
       if (slip > s.slip_release) {
-        lockUp(AbsPhase::kDecrease);
-      } else if (decel > s.wheel_decel_threshold_mps2) {
-        enter(AbsPhase::kHold);  // the wheel starts to dive: stop the rise before it locks
+        learn();
+        enter(AbsPhase::kDecrease);
+      } else if (w.command >= s.fast_rise_fraction * w.lock_pressure - 1e-12) {
+        enter(AbsPhase::kSlowReapply);
+      }
+      break;
+    case AbsPhase::kSlowReapply:
+      // Phase 7: stepped build-up towards and past the lock-up pressure until the wheel dives
+      // again (-a), then straight to the release (phase 8).
+      w.command += s.pressure_slow_rise_per_s * w.lock_pressure * dt;
+      if (slip > s.slip_release || (decel > s.wheel_decel_threshold_mps2 && slip > 0.5 * s.slip_release)) {
+        learn();
+        enter(AbsPhase::kDecrease);
       } else if (w.command >= request) {
         w.satisfied_s += dt;
         if (w.satisfied_s >= s.exit_time_s) enter(AbsPhase::kInactive);
@@ -89,7 +115,6 @@ void Abs::stepWheel(WheelState& w, double request, double slip, double rim_accel
         w.satisfied_s = 0;
       }
       break;
-    }
   }
   w.command = std::clamp(w.command, 0.0, request);
 }

@@ -1,16 +1,19 @@
 #pragma once
-// Anti-lock braking: a per-wheel state machine on braking slip and rim deceleration driving the
-// classic pressure phases (thesis 2.4.3 names the signals; its own ABS dropped the pressure to
-// zero, which it calls slow and unsafe, ch. 5):
+// Anti-lock braking: a per-wheel threshold law on braking slip and rim acceleration with the
+// phase sequence of production systems (Bosch; thesis 2.4.3 names the signals; its own ABS
+// dropped the pressure to zero, which it calls slow and unsafe, ch. 5):
 //
-//   inactive --(slip > release or rim decel > threshold)--> decrease / hold
-//   decrease --(wheel re-accelerates or slip < reapply)-->  hold
-//   hold     --(slip > release, wheel not recovering)--> decrease
-//            --(slip < reapply, or hold time elapsed and the wheel is stable)--> increase
-//   increase (fast, up to a fraction of the last lock-up pressure) --> slow re-apply;
-//   both: --(slip > release)--> decrease, --(rim decel > threshold)--> hold,
-//         --(full request held without slip for exit_time)--> inactive
+//   inactive --(rim decel > -a, slip > 2 %)--> hold (phase 2) --(slip > release)--> decrease
+//            --(slip > release)--> decrease, learning the lock-up pressure
+//   hold (2) --(-a gone before the slip threshold)--> fast increase
+//   decrease (3; faster the deeper the slip) --(rim accel > +a or slip < reapply)--> hold (4)
+//   hold (4) --(+a gone or slip < reapply)--> fast increase (5) up to fast_rise_fraction of the
+//            learnt lock-up pressure --> stepped slow re-apply (7)
+//   slow re-apply --(slip > release, or -a with slip above half the release)--> decrease (8),
+//            learning the lock-up pressure again; --(full request held for exit_time)--> inactive
 //
+// Slip thresholds follow the friction estimate (peak slip ~ mu^0.4 for this tyre family); rates
+// are shares of the learnt lock-up pressure, so a cycle looks alike on ice and on dry asphalt.
 // The ECU does not measure wheel pressure, so it keeps a first-order model of it (hydraulic lag)
 // to know where to start the decrease. Output: the allowed brake command per wheel [0, 1].
 // Rear select-low keeps the rear axle stable on split mu; the yaw-moment build-up delay limits
@@ -48,6 +51,7 @@ class Abs {
     double lock_pressure = 1;  // modelled pressure at the last lock-up [0, 1]
     double phase_time_s = 0;   // time in the current phase [s]
     double satisfied_s = 0;    // time at full request without slip [s]
+    bool recovering = false;   // hold after a release (+a phase) rather than before (-a phase)
   };
   void stepWheel(WheelState& w, double request, double braking_slip, double rim_accel, double mu,
                  double dt) const;

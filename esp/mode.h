@@ -27,7 +27,7 @@ struct EstimatorSettings {
 
 struct AbsSettings {
   bool enabled = true;                     // ABS on this mode
-  double slip_release = 0.16;              // braking slip that starts a pressure decrease [-]
+  double slip_release = 0.14;              // braking slip that starts a pressure decrease, on dry (scaled by mu_est^0.4) [-]
   double slip_reapply = 0.07;              // slip below which pressure is re-applied [-]
   double wheel_decel_threshold_mps2 = 16;  // rim deceleration that stops the rise [m/s^2]
   double wheel_accel_threshold_mps2 = 3;   // rim re-acceleration that ends the decrease [m/s^2]
@@ -35,7 +35,7 @@ struct AbsSettings {
   double pressure_drop_per_s = 4;        // decrease phase [1/s]
   double pressure_fast_rise_per_s = 6;   // increase up to fast_rise_fraction of lock-up [1/s]
   double pressure_slow_rise_per_s = 3;   // slow re-apply above it [1/s]
-  double fast_rise_fraction = 0.85;      // of the pressure at the last lock-up [-], 0..1
+  double fast_rise_fraction = 0.75;      // fast re-apply up to this share of the learnt lock-up pressure [-], 0..1
   double hold_time_s = 0.03;             // hold phase before probing with a slow rise [s]
   double hydraulic_lag_s = 0.03;         // pressure model: command to wheel pressure lag [s]
   double min_speed_mps = 1.5;            // below this the wheels may lock (standstill) [m/s]

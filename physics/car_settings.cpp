@@ -60,6 +60,8 @@ void readTire(JsonReader r, TireSettings& t) {
   r.number("rolling_resistance", t.rolling_resistance, 0, 0.1);
   r.number("low_speed_damping", t.low_speed_damping, 0, 2);
   r.number("low_speed_mps", t.low_speed_mps, 0.1, 10);
+  r.number("min_relaxation_speed_mps", t.min_relaxation_speed_mps, 0, 20);
+  r.number("stick_slip_speed_mps", t.stick_slip_speed_mps, 0.001, 1);
   r.rejectUnknownKeys();
 }
 

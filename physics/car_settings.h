@@ -9,8 +9,9 @@
 namespace physics {
 
 struct TireSettings {
-  // Magic Formula shape factors. Peak friction at nominal load is normalised to 1 and scaled
-  // by the surface's μ, so "surface μ" is exactly the tyre's peak coefficient at nominal load.
+  // Magic Formula shape factors. Peak friction is normalised to 1 at each axle's static corner
+  // load and scaled by the surface's μ, so "surface μ" is exactly the peak coefficient of every
+  // tyre of the standing car (physics/tire.h makeAxleTire).
   double nominal_load_n = 4850;        // FNOMIN, nominal vertical load [N]
   double load_sensitivity = -0.17;     // dμ/dfz, peak-μ change per unit relative load [-]
   double cx = 1.60;                    // PCX1, longitudinal shape factor [-]
@@ -25,6 +26,8 @@ struct TireSettings {
   double rolling_resistance = 0.012;   // rolling-resistance coefficient [-]
   double low_speed_damping = 0.5;      // fraction of critical damping of the tyre spring near standstill [-]
   double low_speed_mps = 2.0;          // below this the low-speed damping fades in [m/s]
+  double min_relaxation_speed_mps = 5.0;  // a brake-held (locked) wheel relaxes at least this fast [m/s]
+  double stick_slip_speed_mps = 0.05;  // below this sliding speed the contact patch sticks [m/s]
 };
 
 struct AxleSettings {

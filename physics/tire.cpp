@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "common/units.h"
+
 namespace physics {
 
 namespace {
@@ -25,9 +27,22 @@ double TireModel::peakArgument(double c, double e) {
   return u;
 }
 
-double TireModel::peakMu(double fz_n, double mu) const {
+// Load sensitivity of the peak coefficient around the tyre file's nominal load [-].
+double TireModel::loadFactor(double fz_n) const {
   const double dfz = (fz_n - s_.nominal_load_n) / s_.nominal_load_n;
-  return mu * std::max(0.3, 1.0 + s_.load_sensitivity * dfz);
+  return std::max(0.3, 1.0 + s_.load_sensitivity * dfz);
+}
+
+double TireModel::peakMu(double fz_n, double mu) const { return mu * loadFactor(fz_n) * mu_norm_; }
+
+double staticCornerLoad(const CarSettings& car, bool front) {
+  const double share = front ? car.front_weight_share : 1 - car.front_weight_share;
+  return car.mass_kg * units::kGravity_mps2 * share / 2;
+}
+
+TireModel makeAxleTire(const CarSettings& car, bool front) {
+  const AxleSettings& ax = front ? car.front : car.rear;
+  return TireModel(car.tire, ax.cornering_stiffness_scale, staticCornerLoad(car, front));
 }
 
 // Slip stiffness falls on low-μ surfaces (snow and ice have their force peak at moderate slip,
@@ -90,18 +105,34 @@ double TireModel::slidingMu(double fz_n, double mu) const {
 
 void TireModel::advance(TireSlipState& st, double vx_mps, double wheel_surface_mps,
                         double slip_long_mps, double slip_lat_mps, double h) const {
-  const double v_long = std::max(std::abs(vx_mps), std::abs(wheel_surface_mps));
   const double sx = s_.relaxation_long_m, sy = s_.relaxation_lat_m;
-  st.deflection_long_m = (st.deflection_long_m + h * slip_long_mps) / (1 + h * v_long / sx);
+  double v_long = std::max(std::abs(vx_mps), std::abs(wheel_surface_mps));
+  double drive_long = slip_long_mps;
+  // A wheel the brake holds at rest while the car moves: du/dt = -vx - (|vx|/σ) u has the
+  // steady state u = -σ sign(vx) (κ = -1) at any speed, but at crawl speed it takes σ of travel
+  // to get there. Scaling both terms by V_min/|vx| keeps the steady state and the time constant
+  // at σ/V_min; a held wheel's speed does not respond to the tyre force, so this is stable.
+  if (wheel_surface_mps == 0 && std::abs(vx_mps) > s_.stick_slip_speed_mps &&
+      std::abs(vx_mps) < s_.min_relaxation_speed_mps) {
+    drive_long = -std::copysign(s_.min_relaxation_speed_mps, vx_mps);
+    v_long = s_.min_relaxation_speed_mps;
+  }
+  st.deflection_long_m = (st.deflection_long_m + h * drive_long) / (1 + h * v_long / sx);
   st.deflection_lat_m = (st.deflection_lat_m + h * slip_lat_mps) / (1 + h * std::abs(vx_mps) / sy);
-  // Bound the deflection. At speed u/σ is the slip itself and may reach full lock; near
-  // standstill u is a real carcass deflection, which cannot grow past the point where the tread
-  // slides (the peak of the force curve). Without this bound a slide at standstill would wind
-  // the carcass up and fling the car back when it stops.
-  const double speed_share = std::min(1.0, std::abs(vx_mps) / s_.low_speed_mps);
+  // Bound the deflection. At speed, or while the contact patch slides, u/σ is the slip itself
+  // and may reach full lock; when the patch sticks near standstill u is a real carcass
+  // deflection, which cannot grow past the point where the tread slides (the peak of the force
+  // curve). Without this bound a slide at standstill would wind the carcass up and fling the car
+  // back when it stops. The bound follows the sliding speed as well as the rolling speed, so a
+  // locked wheel at crawl speed keeps its sliding slip (and sliding μ) until it stops.
+  const double roll_share = std::abs(vx_mps) / s_.low_speed_mps;
+  const double share_long =
+      std::min(1.0, std::max(roll_share, std::abs(slip_long_mps) / s_.stick_slip_speed_mps));
+  const double share_lat =
+      std::min(1.0, std::max(roll_share, std::abs(slip_lat_mps) / s_.stick_slip_speed_mps));
   const double kappa_peak = 0.12, tan_alpha_peak = 0.18;
-  const double max_kappa = kappa_peak + (1.2 - kappa_peak) * speed_share;
-  const double max_tan_alpha = tan_alpha_peak + (std::tan(75 * kPi / 180) - tan_alpha_peak) * speed_share;
+  const double max_kappa = kappa_peak + (1.2 - kappa_peak) * share_long;
+  const double max_tan_alpha = tan_alpha_peak + (std::tan(75 * kPi / 180) - tan_alpha_peak) * share_lat;
   st.deflection_long_m = std::clamp(st.deflection_long_m, -max_kappa * sx, max_kappa * sx);
   st.deflection_lat_m = std::clamp(st.deflection_lat_m, -max_tan_alpha * sy, max_tan_alpha * sy);
   st.kappa = st.deflection_long_m / sx;

@@ -1,6 +1,9 @@
 #pragma once
 // Tyre forces: a Magic Formula (Pacejka, PAC2002-style) with combined slip (similarity method), load
 // sensitivity and a per-surface friction scale, plus transient slip through relaxation lengths.
+// A surface's μ is the tyre's peak coefficient at its reference load: the static corner load of
+// the axle it is fitted to (makeAxleTire), so on a standing car every tyre grips exactly μ and
+// load transfer (load sensitivity) only takes grip away.
 // Signs: kappa > 0 when the wheel turns faster than it rolls (drive); tan_alpha > 0 when the
 // contact patch slides to the wheel's left. The returned fx pushes the car forward, fy to the
 // wheel's left (so fy < 0 for tan_alpha > 0).
@@ -23,16 +26,21 @@ struct TireSlipState {
 
 class TireModel {
  public:
-  explicit TireModel(const TireSettings& s, double cornering_scale = 1.0)
+  // reference_load_n: the load at which the peak coefficient equals the surface μ [N]; 0 (or
+  // less) takes the tyre file's nominal load.
+  explicit TireModel(const TireSettings& s, double cornering_scale = 1.0, double reference_load_n = 0)
       : s_(s),
         cornering_scale_(cornering_scale),
+        reference_load_n_(reference_load_n > 0 ? reference_load_n : s.nominal_load_n),
+        mu_norm_(1.0 / loadFactor(reference_load_n_)),
         peak_arg_x_(peakArgument(s.cx, s.ex)),
         peak_arg_y_(peakArgument(s.cy, s.ey)) {}
 
   // Steady-state combined-slip forces for a load fz_n [N] on a surface of peak μ `mu`.
   TireForces forces(double kappa, double tan_alpha, double fz_n, double mu) const;
-  // Peak friction coefficient at load fz_n (load sensitivity applied) [-].
+  // Peak friction coefficient at load fz_n (load sensitivity applied; = mu at the reference load) [-].
   double peakMu(double fz_n, double mu) const;
+  double referenceLoad() const { return reference_load_n_; }
   // Cornering stiffness dFy/dα at α = 0 [N/rad] and longitudinal slip stiffness dFx/dκ [N].
   double corneringStiffness(double fz_n, double mu) const;
   double longitudinalStiffness(double fz_n, double mu) const;
@@ -41,6 +49,10 @@ class TireModel {
 
   // Advances the deflection states by h [s] (implicit Euler, stable at any speed):
   //   du/dt = Vsx - (V/σx) u, V = max(|vx|, |ωR|);  dv/dt = Vsy - (|vx|/σy) v.
+  // A wheel held at rest by its brake (ωR = 0) while the car still moves relaxes no slower
+  // than at min_relaxation_speed: its steady slip is exactly -1 at any speed, and the tyre
+  // force cannot feed back into a held wheel, so the fast relaxation is stable; a locked wheel
+  // at crawl speed therefore slides at the sliding μ instead of lagging near the peak.
   // vx_mps: contact-point speed along the wheel heading; slip_long_mps = ωR - vx;
   // slip_lat_mps: contact-point lateral velocity.
   void advance(TireSlipState& st, double vx_mps, double wheel_surface_mps, double slip_long_mps,
@@ -50,11 +62,19 @@ class TireModel {
 
  private:
   double stiffnessScale(double mu) const;
+  double loadFactor(double fz_n) const;
   static double peakArgument(double c, double e);
   TireSettings s_;
   double cornering_scale_ = 1.0;  // axle-specific cornering stiffness factor [-]
+  double reference_load_n_ = 4850;  // load where the peak coefficient is the surface μ [N]
+  double mu_norm_ = 1;              // 1 / load factor at the reference load [-]
   double peak_arg_x_ = 1, peak_arg_y_ = 1;
   mutable double cached_mu_ = -1, cached_scale_ = 1;  // stiffnessScale memo (one model per axle)
 };
+
+// Static corner load of one wheel of the front (front = true) or rear axle [N] (standard gravity).
+double staticCornerLoad(const CarSettings& car, bool front);
+// The tyre of one axle: its cornering-stiffness scale, referenced to the axle's static corner load.
+TireModel makeAxleTire(const CarSettings& car, bool front);
 
 }  // namespace physics

@@ -77,8 +77,8 @@ Vehicle::Vehicle(World& world, const CarSettings& car, const tracks::StartPose& 
       btRaycastVehicle(btVehicleTuning(), ChassisParts::body.get(), &world.raycaster()),
       world_(world),
       car_(car),
-      tire_front_(car.tire, car.front.cornering_stiffness_scale),
-      tire_rear_(car.tire, car.rear.cornering_stiffness_scale),
+      tire_front_(makeAxleTire(car, true)),
+      tire_rear_(makeAxleTire(car, false)),
       drivetrain_(car.engine, car.drivetrain) {
   setCoordinateSystem(1, 2, 0);  // right-axis index 1 (y), up 2 (z), forward 0 (x)
   world_.dynamics().addRigidBody(ChassisParts::body.get(), kGroupChassis, kGroupTerrain | kGroupCone);
@@ -237,7 +237,11 @@ void Vehicle::updateCustom(double h) {
 
     // Near standstill the relaxation spring is undamped: add slip-velocity damping that fades
     // out by low_speed_mps (capped so the explicit wheel update stays stable).
+    // A wheel held by the brake while the patch slides gets no longitudinal damping: its slip
+    // is the sliding one (κ = -1, TireModel::advance), and the damper would add grip up to the
+    // peak at crawl speed.
     const double fade = std::max(0.0, 1 - std::abs(vx) / car_.tire.low_speed_mps);
+    const bool held_sliding = omega_[k] == 0 && std::abs(vx) > car_.tire.stick_slip_speed_mps;
     if (fade > 0 && load > 0) {
       const double m_corner = load / g;
       const double r = wheelRadius(i);
@@ -247,7 +251,7 @@ void Vehicle::updateCustom(double h) {
       double cy = car_.tire.low_speed_damping * 2 * std::sqrt(ky * m_corner);
       cx = std::min({cx, 0.5 * wheelInertia(i) / (r * r * h), 0.5 * m_corner / h});
       cy = std::min(cy, 0.5 * m_corner / h);
-      tf.fx_n += fade * cx * (omega_[k] * r - vx);  // same sign as the slip, like the MF force
+      if (!held_sliding) tf.fx_n += fade * cx * (omega_[k] * r - vx);  // same sign as the slip, like the MF force
       tf.fy_n -= fade * cy * vy;
       const double limit = tire(i).peakMu(load, mu) * load;
       const double mag = std::hypot(tf.fx_n, tf.fy_n);

@@ -2,6 +2,8 @@
 // The car starts 5 m before the track's start line at speed and brakes from the first tick; the
 // gear is held (N, 2nd, 4th: the thesis compares the engine's drag on the rear wheels).
 #include <algorithm>
+#include <array>
+#include <string>
 #include <cmath>
 
 #include "common/units.h"
@@ -14,6 +16,14 @@ namespace {
 constexpr double kDefaultSpeed_kmh = 100;
 constexpr double kRunIn_m = 5;           // braking starts this far before the start line [m]
 constexpr double kRetardationFilter_s = 0.05;  // a data logger's low-pass of the accelerometer [s]
+// ABS metrics (ground truth, telemetry only): measured while the car is faster than this, the
+// speed range where an ABS regulates (it lets the wheels lock at walking pace) [m/s].
+constexpr double kAbsWindowSpeed_mps = 3.0;
+constexpr double kSlipBandLow = 0.05, kSlipBandHigh = 0.25;  // braking-slip band around the peak [-]
+constexpr double kLockSlip = 0.95;         // a wheel this close to full lock counts as locked [-]
+// Pressure rise and fall that make one ABS cycle: 10 % of the cycle's peak pressure, at least
+// 0.5 % of full pressure (on ice the lock-up pressure is a few per cent of full) [-].
+constexpr double kCycleShare = 0.1, kCycleFloor = 0.005;
 
 class Stop : public Manoeuvre {
  public:
@@ -63,6 +73,35 @@ class Stop : public Manoeuvre {
     if (any_locked) lock_time_ += h;
     decel_filtered_ += (-v.ax_mps2 - decel_filtered_) * std::min(1.0, h / kRetardationFilter_s);
     decel_max_ = std::max(decel_max_, decel_filtered_);
+    // ABS metrics from the true tyre state: the transient slip κ' each tyre works at, whether
+    // it is (nearly) locked, and its brake pressure's cycles (a fall by kCycleShare of the
+    // peak after a rise by as much from the trough).
+    if (v.vx_mps > kAbsWindowSpeed_mps) {
+      window_s_ += h;
+      for (size_t k = 0; k < 4; ++k) {
+        const auto& w = v.wheels[k];
+        const double braking_slip = -w.slip_ratio;
+        if (braking_slip >= kSlipBandLow && braking_slip <= kSlipBandHigh) band_s_[k] += h;
+        const bool lock = w.locked || braking_slip >= kLockSlip;
+        lock_run_s_[k] = lock ? lock_run_s_[k] + h : 0;
+        max_lock_s_[k] = std::max(max_lock_s_[k], lock_run_s_[k]);
+        const double p = w.brake_pressure;
+        if (rising_[k]) {
+          peak_[k] = std::max(peak_[k], p);
+          if (p < peak_[k] - std::max(kCycleFloor, kCycleShare * peak_[k])) {
+            rising_[k] = false;
+            trough_[k] = p;
+            ++cycles_[k];
+          }
+        } else {
+          trough_[k] = std::min(trough_[k], p);
+          if (p > trough_[k] + std::max(kCycleFloor, kCycleShare * trough_[k])) {
+            rising_[k] = true;
+            peak_[k] = p;
+          }
+        }
+      }
+    }
   }
 
   bool done(const Simulation& s) const override { return s.state().speed_mps < 0.1 && s.time_s() > 0.5; }
@@ -74,6 +113,23 @@ class Stop : public Manoeuvre {
     r.results["wheel_lock_time_s"] = lock_time_;
     r.results["speed_start_kmh"] = v0 * 3.6;
     r.results["physical_limit_m"] = v0 * v0 / (2 * mu_ * units::kGravity_mps2);
+    // ABS metrics (see observe): per wheel FL, FR, RL, RR.
+    double band_min = 1, rate_min = 1e9, lock_max = 0;
+    static const char* kWheel[4] = {"fl", "fr", "rl", "rr"};
+    for (size_t k = 0; k < 4; ++k) {
+      const double band = window_s_ > 0 ? band_s_[k] / window_s_ : 0;
+      const double rate = window_s_ > 0 ? cycles_[k] / window_s_ : 0;
+      r.results[std::string("slip_band_fraction_") + kWheel[k]] = band;
+      r.results[std::string("abs_cycles_per_s_") + kWheel[k]] = rate;
+      band_min = std::min(band_min, band);
+      rate_min = std::min(rate_min, rate);
+      lock_max = std::max(lock_max, max_lock_s_[k]);
+    }
+    r.results["slip_band_fraction_min"] = band_min;
+    r.results["abs_cycles_per_s_min"] = rate_min;
+    r.results["max_lock_duration_s"] = lock_max;
+    r.results["abs_window_s"] = window_s_;
+    r.results["distance_ratio"] = r.results["stopping_distance_m"].get<double>() / r.results["physical_limit_m"].get<double>();
     if (split_mu_) {
       r.results["yaw_deviation_deg"] = yaw_dev_ * 180 / units::kPi;
       r.results["steering_needed_deg"] = steer_max_ * 180 / units::kPi;
@@ -89,6 +145,10 @@ class Stop : public Manoeuvre {
   CourseFrame frame_;
   double x0_ = 0, y0_ = 0, yaw0_ = 0;
   double yaw_dev_ = 0, steer_max_ = 0, lat_max_ = 0, lock_time_ = 0, decel_max_ = 0, decel_filtered_ = 0;
+  double window_s_ = 0;
+  std::array<double, 4> band_s_{}, lock_run_s_{}, max_lock_s_{}, peak_{}, trough_{};
+  std::array<int, 4> cycles_{};
+  std::array<bool, 4> rising_{true, true, true, true};
 };
 
 }  // namespace

@@ -48,7 +48,11 @@ struct CarTestResult {
   double brake_best_pedal = 0;          // that pedal [0, 1]
   double max_lateral_accel_mps2 = 0;    // steady, on a 200 m circle [m/s^2]
   double understeer_gradient_deg_per_g = 0;  // road-wheel angle per g, constant radius ramp [deg/g]
-  double sliding_mu = 0;                // the tyre's locked-wheel μ on this ground at static load [-]
+  double sliding_mu = 0;                // locked-wheel μ at static loads, load-weighted over the axles [-]
+  double sliding_mu_front = 0;          // front tyre's locked-wheel μ at its static load [-]
+  double sliding_mu_rear = 0;           // rear tyre's locked-wheel μ at its static load [-]
+  double peak_mu_front = 0;             // front tyre's peak μ (force-curve maximum) at its static load [-]
+  double peak_mu_rear = 0;              // rear tyre's peak μ at its static load [-]
   double simulated_s = 0;               // total simulated time of the sheet [s]
   double wall_s = 0;                    // wall-clock time [s]
 
@@ -84,6 +88,10 @@ struct CircleRampResult {
   bool understeer_measured = false;  // enough linear-range samples for the two figures above
   double simulated_s = 0;
 };
+// Peak longitudinal coefficient of an axle's tyre at its static corner load on ground of peak
+// μ `mu`: the maximum of Fx/Fz over a scan of the pure-slip force curve (0 ≤ κ ≤ 1) [-].
+double staticPeakMu(const physics::CarSettings& car, bool front, double mu);
+
 CircleRampResult circleRamp(const physics::CarSettings& car, double mu, double step_s,
                             double radius_m = 200);
 

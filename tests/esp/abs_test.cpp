@@ -90,7 +90,12 @@ TEST(Abs, QuarterCarDryKeepsSlipNearPeakAndDeceleratesAtNinetyPercentOfPeak) {
   WheelPlant wheel;  // Burckhardt dry, J 1.2 kg m^2, 30 ms lag, 2500 N m (locks at ~1340)
   const double peak = wheel.road.peak();
   ASSERT_NEAR(peak, 1.17, 0.01);  // reference.md: peak 1.17 at 17 %
-  const StopResult r = quarterCarStop(AbsSettings{}, wheel);
+  // The default thresholds are calibrated for the car's Magic Formula tyre (peak at κ ≈ 0.11
+  // on dry); this Burckhardt road peaks at 17 %, so its ABS calibration releases at 20 %
+  // (a production ABS is calibrated per tyre in the same way).
+  AbsSettings calibrated;
+  calibrated.slip_release = 0.20;
+  const StopResult r = quarterCarStop(calibrated, wheel);
   RecordProperty("mean_decel_over_peak", std::to_string(r.mean_decel / (peak * kG)));
   RecordProperty("slip_in_band_share", std::to_string(r.in_band_share));
   RecordProperty("min_command", std::to_string(r.min_command));

@@ -1,5 +1,7 @@
 #include "physics/tire.h"
 
+#include "physics/car_settings.h"
+
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -18,6 +20,40 @@ TEST(Tire, PeakLongitudinalForceAtNominalLoadIsSurfaceMu) {
       peak = std::max(peak, tire.forces(k, 0, kTire.nominal_load_n, mu).fx_n);
     EXPECT_NEAR(peak / kTire.nominal_load_n, mu, 0.01 * mu) << "mu " << mu;
   }
+}
+
+// Issue 13: a surface's μ is the tyre's peak μ at the car's own static wheel loads. Each axle's
+// tyre is referenced to its static corner load (997: 38 % front, so 2646 N front and 4317 N rear,
+// both below the tyre file's 4850 N), so the force-curve maximum there is μ within 0.5 %.
+TEST(Tire, PeakMuAtEachAxlesStaticLoadIsSurfaceMu) {
+  const physics::CarSettings car = physics::loadCar(physics::defaultCarPath());
+  for (bool front : {true, false}) {
+    const physics::TireModel tire = physics::makeAxleTire(car, front);
+    const double fz = physics::staticCornerLoad(car, front);
+    EXPECT_NEAR(tire.referenceLoad(), fz, 1e-9);
+    for (double mu : {1.0, 0.4, 0.1}) {
+      double peak = 0;
+      for (double k = 0; k <= 1.0; k += 0.0001) peak = std::max(peak, tire.forces(k, 0, fz, mu).fx_n);
+      EXPECT_NEAR(peak / fz, mu, 0.005 * mu) << (front ? "front" : "rear") << " mu " << mu;
+    }
+    // Load sensitivity still acts around that load: more load, less μ (load transfer costs grip).
+    EXPECT_GT(tire.peakMu(0.8 * fz, 1.0), 1.0);
+    EXPECT_LT(tire.peakMu(1.2 * fz, 1.0), 1.0);
+  }
+}
+
+// A wheel held by the brake while the car crawls relaxes to full lock (κ = -1) with the time
+// constant σ / V_min (0.15 m / 5 m/s = 30 ms), not σ / vx (0.3 s at 0.5 m/s): after 0.1 s
+// κ is past -0.95 (1 - e^-3.3 = 0.96; without the minimum speed it would be 1 - e^-0.33 = 0.28).
+TEST(Tire, HeldWheelReachesFullLockAtCrawlSpeed) {
+  physics::TireModel tire(kTire);
+  physics::TireSlipState st;
+  const double vx = 0.5;
+  for (int n = 0; n < 100; ++n) tire.advance(st, vx, 0.0, -vx, 0.0, 1e-3);
+  EXPECT_LT(st.kappa, -0.95);
+  // And it stays there (steady state of the relaxation equation is exactly -1).
+  for (int n = 0; n < 1000; ++n) tire.advance(st, vx, 0.0, -vx, 0.0, 1e-3);
+  EXPECT_NEAR(st.kappa, -1.0, 1e-6);
 }
 
 // Pure slip peaks: κ near 0.1-0.15 on dry (reference.md, PAC2002 sedan tyre κ ≈ 0.15),

@@ -48,8 +48,9 @@ TEST(Vehicle, BrakedCarHoldsOnTenDegreeSlope) {
 TEST(Vehicle, LockedWheelsDecelerateAtSlidingFriction) {
   for (double mu : {1.0, 0.4}) {
     Rig rig(tracks::Track::flat(400, mu, 2.0), tracks::StartPose{-150, 0, 0, 0}, 100 / 3.6, 0);
-    const physics::TireModel& tire = rig.vehicle.tire(0);
-    const double mu_slide = tire.slidingMu(rig.vehicle.car().mass_kg * kG / 4, mu);
+    const physics::CarSettings& car = rig.vehicle.car();
+    const double mu_slide = car.front_weight_share * rig.vehicle.tire(0).slidingMu(physics::staticCornerLoad(car, true), mu) +
+                            (1 - car.front_weight_share) * rig.vehicle.tire(2).slidingMu(physics::staticCornerLoad(car, false), mu);
     double t_a = -1, v_a = 0, t_b = -1, v_b = 0;
     bool locked = false;
     for (int n = 0; n < 20000; ++n) {
@@ -71,6 +72,40 @@ TEST(Vehicle, LockedWheelsDecelerateAtSlidingFriction) {
     ASSERT_GT(t_b, t_a);
     const double decel = (v_a - v_b) / (t_b - t_a);
     EXPECT_NEAR(decel, mu_slide * kG, 0.10 * mu_slide * kG) << "mu " << mu;
+  }
+}
+
+// Issue 13: a locked-wheel stop from crawl speed decelerates at the sliding μ (load-weighted over
+// the axles at their static loads), not at the peak: the held wheel's slip state does not lag and
+// the contact patch slides until the car has (almost) stopped. From 15 and 7 km/h the stopping
+// distance v0²/(2 d) gives a mean deceleration d within 5 % of μ_slide g (the peak is ≈ 30 % higher).
+TEST(Vehicle, LockedWheelStopFromCrawlSpeedIsAtSlidingFriction) {
+  for (double mu : {1.0, 0.4}) {
+    for (double v0_kmh : {15.0, 7.0}) {
+      const double v0 = v0_kmh / 3.6;
+      Rig rig(tracks::Track::flat(400, mu, 2.0), tracks::StartPose{-150, 0, 0, 0}, v0, 0);
+      const physics::CarSettings& car = rig.vehicle.car();
+      const double mu_slide =
+          car.front_weight_share * rig.vehicle.tire(0).slidingMu(physics::staticCornerLoad(car, true), mu) +
+          (1 - car.front_weight_share) * rig.vehicle.tire(2).slidingMu(physics::staticCornerLoad(car, false), mu);
+      // The hydraulic brake lag (40 ms) lets the car roll on before the wheels lock: start the
+      // clock at the lock, with its speed and position.
+      double x_lock = 0, v_lock = -1;
+      for (int n = 0; n < 10000 && rig.vehicle.state().speed_mps > 0.01; ++n) {
+        rig.vehicle.setControls(fullBrake());
+        rig.world.step();
+        const auto& s = rig.vehicle.state();
+        if (v_lock < 0 && s.wheels[0].omega_radps == 0 && s.wheels[1].omega_radps == 0 &&
+            s.wheels[2].omega_radps == 0 && s.wheels[3].omega_radps == 0) {
+          v_lock = s.speed_mps;
+          x_lock = s.x_m;
+        }
+      }
+      ASSERT_GT(v_lock, 0.5 * v0) << "wheels never locked";
+      const double d = rig.vehicle.state().x_m - x_lock;
+      const double decel = v_lock * v_lock / (2 * d);
+      EXPECT_NEAR(decel, mu_slide * kG, 0.05 * mu_slide * kG) << "mu " << mu << " from " << v0_kmh << " km/h";
+    }
   }
 }
 

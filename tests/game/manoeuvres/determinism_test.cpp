@@ -12,8 +12,8 @@
 
 namespace {
 
-constexpr uint64_t kBrakeStopHash = 18173269824865313169ull;
-constexpr uint64_t kRaceStintHash = 3807293412887219190ull;
+constexpr uint64_t kBrakeStopHash = 17214355341152939478ull;
+constexpr uint64_t kRaceStintHash = 13095620182149432219ull;
 
 TEST(Golden, BrakeStopStateHash) {
   game::TrackLibrary fresh;
