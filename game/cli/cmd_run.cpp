@@ -61,11 +61,18 @@ void addRunCommand(CLI::App& app, int& exit_code) {
   cmd->add_flag("--find-max-speed", rs->find_max_speed, "lane-change, slalom: search the highest passing entry speed (to 0.25 km/h)");
   cmd->add_option("--telemetry", *telemetry, "Write telemetry CSV to FILE");
   cmd->add_option("--telemetry-hz", rs->telemetry_hz, "Telemetry rate")->check(CLI::Range(1.0, 1000.0));
+  cmd->add_option("--wall-limit-s", rs->wall_limit_s,
+                  "watchdog: stop the run after this many seconds of wall time (0 = none)")
+      ->check(CLI::Range(0.0, 1e6));
   cmd->add_option("--json", *json, "Write the result as JSON to FILE ('-' for stdout)");
   cmd->add_option("--replay", rs->replay_path, "Replay an input log (CSV from --record-inputs)");
   cmd->add_option("--record-inputs", rs->record_inputs_path, "Write the driver's inputs to FILE (CSV)");
   cmd->add_flag("--force", rs->force_replay,
                 "--replay: replay a log recorded for another manoeuvre, track, speed, car or mode");
+  cmd->add_option("--events", rs->events_path,
+                  "Drive with an evemu recording of a wheel or pad (evemu-record, esplab play --record-events)");
+  cmd->add_option("--mapping", rs->mapping_path,
+                  "--events: mapping profile (.json); default: the preset for the recorded device");
   cmd->add_option("--db", *db_path, "lap book (default: $XDG_DATA_HOME/esplab/laps.sqlite)");
   cmd->add_flag("--no-lap-book", *no_lap_book, "do not store the run in the lap book");
   cmd->callback([rs, telemetry, json, db_path, no_lap_book, &exit_code]() {

@@ -13,44 +13,12 @@
 #include <nlohmann/json.hpp>
 
 #include "physics/car_settings.h"
+#include "tests/game/cli/cli_runner.h"
 
 namespace {
-struct Outcome {
-  int code = -1;
-  std::string output;  // stdout and stderr together
-};
-
-Outcome esplab(const std::string& args) {
-  const std::string cmd = std::string(ESPLAB_BINARY_DIR) + "/esplab " + args + " 2>&1";
-  Outcome o;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return o;
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) o.output.append(buf, n);
-  const int status = pclose(p);
-  o.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return o;
-}
-
-// `esplab run` stores every run in the lap book: point the default at a private folder before any
-// test starts the binary, so no test writes to the user's own lap book (tests that look at the
-// book pass --db themselves).
-const bool kPrivateLapBook = [] {
-  const auto dir =
-      std::filesystem::temp_directory_path() / ("esplab_cli_xdg_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  return ::setenv("XDG_DATA_HOME", dir.c_str(), 1) == 0;
-}();
-
-// A fresh folder per test and process, so parallel ctest runs do not share files.
-std::filesystem::path tempDir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("esplab_cli_" + name + "_" + std::to_string(::getpid()));
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
-}
+using cli_test::esplab;
+using cli_test::Outcome;
+using cli_test::tempDir;
 
 // A --json destination no one can write, root included: its folder is a regular file.
 std::string unwritableJsonPath(const std::string& name) {
@@ -201,4 +169,64 @@ TEST(Cli, EveryJsonOptionReportsAnUnwritableFile) {
     EXPECT_EQ(o.code, 2) << cmd << ": " << o.output;
     EXPECT_NE(o.output.find(dest), std::string::npos) << cmd << ": " << o.output;
   }
+}
+
+// `esplab devices`: this machine has no input devices, so the list is empty and that is no error.
+TEST(Cli, DevicesJsonIsAnEmptyListWithoutDevices) {
+  const auto dir = tempDir("devices");  // an input folder with no event nodes
+  const Outcome o = esplab("devices --input-dir " + dir.string() + " --json -");
+  EXPECT_EQ(o.code, 0) << o.output;
+  EXPECT_EQ(nlohmann::json::parse(o.output), nlohmann::json::array());
+}
+
+namespace {
+// A short G29 recording: throttle down from 0.2 s, steering a little left at 0.5 s.
+const std::string kG29Recording =
+    "# EVEMU 1.3\n"
+    "N: Logitech G29 Driving Force Racing Wheel\n"
+    "I: 0003 046d c24f 0111\n"
+    "A: 00 0 65535 0 0 0\n"
+    "A: 01 0 255 0 0 0\n"
+    "A: 02 0 255 0 0 0\n"
+    "A: 05 0 255 0 0 0\n"
+    "E: 1700000000.000000 0003 0000 32768\t# EV_ABS / ABS_X\n"
+    "E: 1700000000.000000 0000 0000 0000\t# SYN_REPORT\n"
+    "E: 1700000000.200000 0003 0002 0000\n"
+    "E: 1700000000.200000 0000 0000 0000\n"
+    "E: 1700000000.500000 0003 0000 30000\n"
+    "E: 1700000000.500000 0000 0000 0000\n"
+    "E: 1700000001.500000 0000 0000 0000\n";
+}  // namespace
+
+TEST(Cli, RunEventsGivesTheSameRunTwice) {
+  const auto dir = tempDir("events");
+  std::ofstream(dir / "g29.ev") << kG29Recording;
+  const std::string args = "run -m race --mode race --no-lap-book --json - --events " + (dir / "g29.ev").string();
+  const Outcome a = esplab(args), b = esplab(args);
+  ASSERT_EQ(a.code, 1) << a.output;  // 1.5 s of a race lap: the lap is not completed
+  ASSERT_EQ(b.code, 1) << b.output;
+  nlohmann::json ja = nlohmann::json::parse(a.output), jb = nlohmann::json::parse(b.output);
+  EXPECT_EQ(ja["driver"], "events");
+  EXPECT_GT(ja["metrics"]["speed_max_kmh"].get<double>(), 5);  // 1.3 s of full throttle moved the car
+  ja.erase("timing");  // wall-clock times differ between runs; nothing else may
+  jb.erase("timing");
+  EXPECT_EQ(ja.dump(), jb.dump());
+  EXPECT_EQ(ja["state_hash"], jb["state_hash"]);
+}
+
+TEST(Cli, MalformedRecordingExitsTwoNamingTheLine) {
+  const auto dir = tempDir("events_bad");
+  std::ofstream(dir / "bad.ev") << kG29Recording << "E: 1700000002.000000 0003 00zz 5\n";
+  const Outcome o = esplab("run -m race --no-lap-book --events " + (dir / "bad.ev").string());
+  EXPECT_EQ(o.code, 2) << o.output;
+  EXPECT_NE(o.output.find("bad.ev: line 15"), std::string::npos) << o.output;
+}
+
+TEST(Cli, DevicesOnANodeThatIsNotThereExitsTwo) {
+  const Outcome o = esplab("devices --device /nonexistent/esplab/event0");
+  EXPECT_EQ(o.code, 2) << o.output;
+  EXPECT_NE(o.output.find("/nonexistent/esplab/event0: cannot open"), std::string::npos) << o.output;
+  const Outcome c = esplab("devices --calibrate");  // no --out
+  EXPECT_EQ(c.code, 2) << c.output;
+  EXPECT_NE(c.output.find("--out"), std::string::npos) << c.output;
 }
