@@ -31,9 +31,13 @@ TEST(GgEnvelope, LateralLimitMatchesCircleRampAndMuG) {
   EXPECT_GT(left, 0.75 * kG);
 }
 
-// Braking: at most μ g plus what drag adds at 100 km/h (≈ 0.2 m/s^2), and close to the mean
-// deceleration of the sheet's best constant-pedal stop from 100 km/h (v²/2d): the stop's mean
-// includes the pressure build-up and low speeds, so within 8 %.
+// Braking: at most μ g plus what drag adds at 100 km/h (≈ 0.2 m/s^2), and above but close to the
+// mean deceleration of the sheet's best constant-pedal stop from 100 km/h (v²/2d): the stop's
+// mean includes the pressure build-up and low speeds, and one pedal must stay below lock-up for
+// the whole stop. Since issue 13 (peak μ = surface μ at static load) the best constant pedal
+// stops in 48.5 m (7.45 m/s^2; ABS 45.1 m, 8.55 m/s^2, `esplab car-test` and `esplab run -m brake
+// --mode abs --mu 1.0`) against 8.25 m/s^2 here: 10.8 % above the constant pedal (within 8 %
+// before issue 13, when the constant pedal came closer to the ABS stop). Bound: 0-12 % above.
 TEST(GgEnvelope, BrakingWithinMuGAndNearTheBestStop) {
   game::GgSettings s;
   double best = 0;
@@ -44,7 +48,8 @@ TEST(GgEnvelope, BrakingWithinMuGAndNearTheBestStop) {
     const double d = game::brakeDistance(car(), 1.0, s.step_s, 100, p);
     best_stop_decel = std::max(best_stop_decel, (100 / 3.6) * (100 / 3.6) / (2 * d));
   }
-  EXPECT_NEAR(best, best_stop_decel, 0.08 * best_stop_decel);
+  EXPECT_GT(best, best_stop_decel);
+  EXPECT_LT(best, 1.12 * best_stop_decel);
 }
 
 // Acceleration: at 200 km/h the engine's power bounds it, a ≤ P η / (m v) (261 kW, η 0.9 from
