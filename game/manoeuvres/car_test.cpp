@@ -251,11 +251,13 @@ CircleRampResult circleRamp(const physics::CarSettings& car, double mu, double s
   }
   out.simulated_s = rig.world.time_s();
   out.max_lateral_accel_mps2 = best_ay;
-  // Understeer gradient: slope of road-wheel angle against a_y / g in the linear range.
+  // Understeer gradient: slope of road-wheel angle against a_y / g in the linear range, 1-4 m/s^2
+  // on dry and the same share of the grip on any μ (0.4-1.6 m/s^2 on μ 0.4): the limit is
+  // 0.83 μ g, so a fixed 4 m/s^2 would reach past it on snow and fit the saturated front axle.
   double sx = 0, sy = 0, sxx = 0, sxy = 0;
   int count = 0;
   for (size_t i = 0; i < ay_samples.size(); ++i) {
-    if (ay_samples[i] < 1.0 || ay_samples[i] > 4.0) continue;
+    if (ay_samples[i] < 1.0 * mu || ay_samples[i] > 4.0 * mu) continue;
     const double x = ay_samples[i] / kGravity, y = delta_samples[i] * 180 / kPi;
     sx += x;
     sy += y;

@@ -85,13 +85,16 @@ TEST(CarTest, MaxLateralAccelerationNearMuG) {
   }
 }
 
-// Constant-radius intercept is the Ackermann angle L/R (thesis eq. 2.10 at a_y = 0).
+// Constant-radius intercept is the Ackermann angle L/R (thesis eq. 2.10, bicycle model
+// δ = L/R + K·a_y/g, at a_y = 0). The fit is valid only in the linear range: 1-4 m/s^2 on dry
+// and the same share of μ g on snow (0.4-1.6 m/s^2). Since issue 13 the limit is 0.83 μ g
+// (3.3 m/s^2 on μ 0.4), so a fixed 1-4 m/s^2 window reached into the saturated front axle there,
+// steepened the slope and gave an intercept of 0.14° against L/R = 0.67°. With the scaled window:
+// 0.653° on dry and 0.669° on μ 0.4 (L/R = 0.673°); the bound is 0.05°.
 TEST(CarTest, ConstantRadiusInterceptIsAckermann) {
-  GTEST_SKIP() << "after issue 13 the 1-4 m/s^2 fit gives 0.14 deg against L/R = 0.67 deg on "
-                  "mu 0.4: the fit window needs re-deriving for the lower front grip";
   for (double mu : {1.0, 0.4}) {
     const game::CircleRampResult r = game::circleRamp(car(), mu, 1e-3);
-    EXPECT_NEAR(r.linear_intercept_deg, car().wheelbase_m / 200 * 180 / M_PI, 0.15) << "mu " << mu;
+    EXPECT_NEAR(r.linear_intercept_deg, car().wheelbase_m / 200 * 180 / M_PI, 0.05) << "mu " << mu;
   }
 }
 
