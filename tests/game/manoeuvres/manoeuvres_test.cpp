@@ -272,12 +272,13 @@ TEST(Manoeuvres, DrivingRoundTheSideLaneIsNotAPass) {
 
 // Issue 5: just past a cone course's limit, race mode passes with every cone standing where
 // the car without ESP touches one. The margin is small, as it must be (no ESP makes grip; its
-// braking slows and steadies the car a little): `--find-max-speed` gives 52.5 km/h off against
-// 53.5 km/h race for the slalom on dry, and 44.25 against 44.5 km/h for the lane change on
-// snow. The speeds below sit inside those windows.
+// braking slows and steadies the car a little). Since issue 13 (surface μ = peak μ at each
+// axle's static load; the front axle lost its 7.7 % bonus) the limits are lower and the windows
+// narrower: `esplab run -m slalom --mu 1.0 --mode off|race --find-max-speed` gives 51.0 km/h off
+// against 51.25 km/h race (was 52.5 / 53.5), and `esplab compare`'s lane-change limit columns
+// on μ 0.4 give off-low 43.75 against race-low 44.0 km/h (was 44.25 / 44.5). The speeds below
+// are race's limits, the first 0.25 km/h step past off's.
 TEST(Manoeuvres, JustPastTheLimitRaceModePassesWithAllConesWhereOffHitsOne) {
-  GTEST_SKIP() << "window re-derivation pending after issue 13 (per-axle tyre normalisation "
-                  "took the front axle's 7.7 % grip bonus away; the car understeers more)";
   game::RunSettings s;
   s.telemetry_hz = 0;
   auto run = [&](const std::string& manoeuvre, const std::string& mode, double kmh, double mu) {
@@ -287,15 +288,15 @@ TEST(Manoeuvres, JustPastTheLimitRaceModePassesWithAllConesWhereOffHitsOne) {
     s.mu = mu;
     return game::runManoeuvre(s, library());
   };
-  const game::RunResult slalom_off = run("slalom", "off", 53.0, 1.0);
-  const game::RunResult slalom_race = run("slalom", "race", 53.0, 1.0);
+  const game::RunResult slalom_off = run("slalom", "off", 51.25, 1.0);
+  const game::RunResult slalom_race = run("slalom", "race", 51.25, 1.0);
   EXPECT_GE(slalom_off.cones_hit, 1);
   EXPECT_FALSE(slalom_off.results["pass"].get<bool>());
   EXPECT_EQ(slalom_race.cones_hit, 0);
   EXPECT_EQ(slalom_race.results["cones_passed"].get<int>(), 5);
   EXPECT_TRUE(slalom_race.results["pass"].get<bool>());
-  const game::RunResult lane_off = run("lane-change", "off-low", 44.5, 0);
-  const game::RunResult lane_race = run("lane-change", "race-low", 44.5, 0);
+  const game::RunResult lane_off = run("lane-change", "off-low", 44.0, 0);
+  const game::RunResult lane_race = run("lane-change", "race-low", 44.0, 0);
   EXPECT_GE(lane_off.cones_hit, 1);
   EXPECT_FALSE(lane_off.results["pass"].get<bool>());
   EXPECT_EQ(lane_race.cones_hit, 0);
@@ -303,13 +304,14 @@ TEST(Manoeuvres, JustPastTheLimitRaceModePassesWithAllConesWhereOffHitsOne) {
 }
 
 // Issue 5 (thesis table 2.5, direction): past the slalom's limit on dry asphalt (60-74 km/h
-// against 52.5 km/h clean) the driver asks more than the tyres give. Without ESP the tail comes
-// round and the car spins in about half of these runs (7 of 15 when this was written); race
-// mode brakes the outer front wheel against the over-rotation and spins in none. Cones fall in
-// both: no ESP makes grip. Past the limit single runs are chaotic, hence 15 speeds and a count.
+// against 51.0 km/h clean) the driver asks more than the tyres give. Without ESP the tail comes
+// round and the car spins in some of these runs; race mode brakes the outer front wheel against
+// the over-rotation and spins in none. Cones fall in both: no ESP makes grip. Past the limit
+// single runs are chaotic, hence 15 speeds and a count. Measured (`esplab run -m slalom --mu 1.0
+// --speed-kmh V --mode off|race`, V = 60..74): off spins in 3 of 15 (66-68 km/h), race in none.
+// Before issue 13 off spun in 7 of 15: with less front grip the car understeers more and the
+// tail comes round less often. The bound keeps a margin of one spin below the measured count.
 TEST(Manoeuvres, SlalomPastTheLimitRaceModeSpinsFarLessOftenThanOff) {
-  GTEST_SKIP() << "window re-derivation pending after issue 13 (per-axle tyre normalisation "
-                  "took the front axle's 7.7 % grip bonus away; the car understeers more)";
   game::RunSettings s;
   s.manoeuvre = "slalom";
   s.mu = 1.0;
@@ -322,8 +324,8 @@ TEST(Manoeuvres, SlalomPastTheLimitRaceModeSpinsFarLessOftenThanOff) {
     s.mode = "race";
     race_spins += game::runManoeuvre(s, library()).spun;
   }
-  EXPECT_GE(off_spins, 4);
-  EXPECT_LE(3 * race_spins, off_spins);
+  EXPECT_GE(off_spins, 2);
+  EXPECT_LE(3 * race_spins, off_spins);  // with 2-3 off spins: race spins in none
 }
 
 // Slalom, 15 m pitch on μ 0.4: at 30 km/h the weave needs about 0.75 μ g, so all five cones
@@ -356,12 +358,17 @@ TEST(Manoeuvres, SkidpadInRaceModeDoesNotSpinAndKeepsBodySlipInsideTheModesLimit
 }
 
 // Issue 5 (thesis table 2.6): laps of the race track on the optimised racing line. A careful
-// driver (0.95) never needs the ESP, so race mode costs him under 0.5 % lap time against off;
-// a driver pushing too hard (1.05, 1.08) loses time to slides, and race mode's lap beats
-// abs-tcs's (same ABS and TCS, no yaw control).
-TEST(Manoeuvres, RaceModeCostsACarefulDriverNothingAndSavesAnAggressiveOneTime) {
-  GTEST_SKIP() << "window re-derivation pending after issue 13 (per-axle tyre normalisation "
-                  "took the front axle's 7.7 % grip bonus away; the car understeers more)";
+// driver (0.95) never needs the ESP, so race mode costs him under 0.5 % lap time against off
+// (measured 91.90 s against 91.87 s). The pushing driver (1.08, compare's aggressive one) asks
+// 4 % more lateral grip than the car's steady 0.83 g (0.80 x 1.08 = 0.864 μ g): every mode must
+// finish the lap on the circuit (before the driver's grip share was re-derived for issue 13 it
+// asked 10 % more and drove off the terrain), and race mode's yaw control keeps the slides
+// smaller than abs-tcs's (same ABS and TCS, no yaw control): peak |β| measured 5.8° against
+// 6.8°. Race mode no longer beats abs-tcs on lap time: since issue 13 the car runs out of front
+// grip first (understeer), which a yaw controller cannot give back, and its brake interventions
+// cost time (92.56 s against 92.41 s, `esplab compare --manoeuvres race`); the bound allows it
+// 1 % (0.9 s), a fraction of what a slide costs.
+TEST(Manoeuvres, RaceModeCostsACarefulDriverNothingAndKeepsAPushingOneOnTheCircuit) {
   game::RunSettings s;
   s.manoeuvre = "race";
   s.telemetry_hz = 0;
@@ -370,7 +377,7 @@ TEST(Manoeuvres, RaceModeCostsACarefulDriverNothingAndSavesAnAggressiveOneTime) 
     s.aggressiveness = aggressiveness;
     const game::RunResult r = game::runManoeuvre(s, library());
     EXPECT_TRUE(r.completed) << mode << " " << aggressiveness << ": " << r.failure;
-    EXPECT_EQ(r.laps_s.size(), 1u);
+    EXPECT_EQ(r.laps_s.size(), 1u) << mode << " " << aggressiveness;
     return r;
   };
   const game::RunResult careful_race = lap("race", 0.95), careful_off = lap("off", 0.95);
@@ -378,11 +385,14 @@ TEST(Manoeuvres, RaceModeCostsACarefulDriverNothingAndSavesAnAggressiveOneTime) 
   const double t_off = careful_off.results["lap_time_s"].get<double>();
   EXPECT_LT(t_race, 1.005 * t_off);
   EXPECT_FALSE(careful_race.results["cut"].get<bool>());  // on the road all the way
-  for (double a : {1.05, 1.08}) {
-    const double race = lap("race", a).results["lap_time_s"].get<double>();
-    const double abs_tcs = lap("abs-tcs", a).results["lap_time_s"].get<double>();
-    EXPECT_LT(race, abs_tcs) << "aggressiveness " << a;
-  }
+  auto peak_beta = [](const game::RunResult& r) {
+    return std::max(r.metrics.body_slip_max_deg, -r.metrics.body_slip_min_deg);
+  };
+  const game::RunResult race = lap("race", 1.08), abs_tcs = lap("abs-tcs", 1.08);
+  lap("off", 1.08);  // completes: checked inside lap()
+  if (race.laps_s.empty() || abs_tcs.laps_s.empty()) return;
+  EXPECT_LT(peak_beta(race), peak_beta(abs_tcs));
+  EXPECT_LT(race.results["lap_time_s"].get<double>(), 1.01 * abs_tcs.results["lap_time_s"].get<double>());
 }
 
 // The per-run watchdog (issue 15): a run past its wall-time limit stops with a failure that
