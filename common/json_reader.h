@@ -14,11 +14,13 @@
 #include <nlohmann/json.hpp>
 
 #include "common/load_error.h"
+#include "common/number_range.h"
 #include "common/text_file.h"
 
 namespace esplab {
 
 using Json = nlohmann::json;
+
 
 // Parses JSON text; `file` names it in errors. Throws LoadError with the line/column of a
 // syntax error.
@@ -76,8 +78,11 @@ inline Json parseJsonFile(const std::string& path) { return parseJsonText(readTe
 
 class JsonReader {
  public:
-  JsonReader(const Json& node, std::string file, std::string path = "")
-      : node_(node), file_(std::move(file)), path_(std::move(path)) {
+  // `ranges`, when given, receives every scalar number key this reader (and its nested readers)
+  // is asked for, present in the file or not.
+  JsonReader(const Json& node, std::string file, std::string path = "",
+             NumberRangeLog* ranges = nullptr)
+      : node_(node), file_(std::move(file)), path_(std::move(path)), ranges_(ranges) {
     if (!node_.is_object()) fail("", "expected an object");
   }
 
@@ -92,11 +97,13 @@ class JsonReader {
   // Optional number: keeps `value` (the default) when the key is absent.
   void number(const std::string& key, double& value, double min, double max) {
     used_.insert(key);
+    logRange(key, min, max);
     if (!has(key)) return;
     value = checkedNumber(key, node_.at(key), min, max);
   }
   double requiredNumber(const std::string& key, double min, double max) {
     used_.insert(key);
+    logRange(key, min, max);
     if (!has(key)) fail(key, "missing required key");
     return checkedNumber(key, node_.at(key), min, max);
   }
@@ -148,9 +155,9 @@ class JsonReader {
   JsonReader object(const std::string& key) {
     used_.insert(key);
     static const Json empty = Json::object();
-    if (!has(key)) return JsonReader(empty, file_, keyPath(key));
+    if (!has(key)) return JsonReader(empty, file_, keyPath(key), ranges_);
     if (!node_.at(key).is_object()) fail(key, "expected an object");
-    return JsonReader(node_.at(key), file_, keyPath(key));
+    return JsonReader(node_.at(key), file_, keyPath(key), ranges_);
   }
   const Json& raw(const std::string& key) {
     used_.insert(key);
@@ -169,6 +176,9 @@ class JsonReader {
   }
 
  private:
+  void logRange(const std::string& key, double min, double max) {
+    if (ranges_) ranges_->push_back({keyPath(key), min, max});
+  }
   double checkedNumber(const std::string& key, const Json& v, double min, double max) const {
     if (!v.is_number()) fail(key, "expected a number");
     const double x = v.get<double>();
@@ -185,6 +195,7 @@ class JsonReader {
   std::string file_;
   std::string path_;
   std::set<std::string> used_;
+  NumberRangeLog* ranges_ = nullptr;
 };
 
 }  // namespace esplab

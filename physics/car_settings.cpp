@@ -1,8 +1,10 @@
 #include "physics/car_settings.h"
 
 #include <cmath>
+#include <sstream>
 
 #include "common/json_reader.h"
+#include "physics/car_ranges.h"
 
 namespace physics {
 
@@ -62,6 +64,21 @@ void readTire(JsonReader r, TireSettings& t) {
   r.number("low_speed_mps", t.low_speed_mps, 0.1, 10);
   r.number("min_relaxation_speed_mps", t.min_relaxation_speed_mps, 0, 20);
   r.number("stick_slip_speed_mps", t.stick_slip_speed_mps, 0.001, 1);
+  // The Magic Formula sin(C atan(Bx - E(Bx - atan Bx))) peaks where its inner argument reaches
+  // tan(pi/2C). For E < 1 it always does; at E = 1 the argument is atan(Bx) < pi/2, so with a
+  // small C the curve never peaks and the tyre model's peak slip is undefined (found by the
+  // car-file sweep: ey = 1 with cy = 1.3 gave NaN forces on the first tick).
+  const auto requirePeak = [&r](const char* e_key, double c, double e) {
+    constexpr double kPi = 3.14159265358979323846;
+    if (e >= 1 && std::tan(kPi / (2 * c)) >= kPi / 2) {
+      std::ostringstream os;
+      os << "E = " << e << " with C = " << c
+         << " gives a curve without a peak (at E = 1, C must be above 1.565); use E below 1";
+      r.fail(e_key, os.str());
+    }
+  };
+  requirePeak("ex", t.cx, t.ex);
+  requirePeak("ey", t.cy, t.ey);
   r.rejectUnknownKeys();
 }
 
@@ -120,11 +137,13 @@ CarSettings loadCar(const std::string& name_or_path) {
   return parseCar(esplab::readTextFile(path), path);
 }
 
-CarSettings parseCar(std::string_view text, const std::string& file) {
-  const std::string& path = file;
+namespace {
+
+CarSettings parseCarLogged(std::string_view text, const std::string& path,
+                           esplab::NumberRangeLog* ranges) {
   const esplab::Json doc = esplab::parseJsonText(text, path);
   CarSettings c = defaultCar();
-  JsonReader r(doc, path);
+  JsonReader r(doc, path, "", ranges);
   r.string("name", c.name);
   r.number("mass_kg", c.mass_kg, 200, 10000);
   r.number("front_weight_share", c.front_weight_share, 0.2, 0.8);
@@ -151,6 +170,18 @@ CarSettings parseCar(std::string_view text, const std::string& file) {
   st.rejectUnknownKeys();
   r.rejectUnknownKeys();
   return c;
+}
+
+}  // namespace
+
+CarSettings parseCar(std::string_view text, const std::string& file) {
+  return parseCarLogged(text, file, nullptr);
+}
+
+esplab::NumberRangeLog carNumberRanges() {
+  esplab::NumberRangeLog ranges;
+  parseCarLogged("{}", "(car ranges)", &ranges);
+  return ranges;
 }
 
 }  // namespace physics

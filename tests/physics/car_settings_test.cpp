@@ -82,3 +82,13 @@ TEST(CarSettings, SyntaxErrorAndMissingFile) {
   EXPECT_THROW(physics::loadCar(path), esplab::LoadError);
   EXPECT_THROW(physics::loadCar("/nonexistent/car.json"), esplab::LoadError);
 }
+
+// Found by the car-file sweep (tests/game/sim/car_sweep_test.cpp): E = 1 is inside the
+// documented [-10, 1], but with C = 1.35 the Magic Formula then has no peak (its inner argument
+// atan(Bx) stays below tan(pi/2C) = 2.0) and the peak-slip solve gave NaN forces on the first
+// tick. The loader refuses it; E = 1 with C above 1.565 keeps its peak and stays allowed.
+TEST(CarSettings, MagicFormulaWithoutAPeakIsRefused) {
+  expectError(R"({"tire": {"cy": 1.35, "ey": 1}})", "tire.ey");
+  expectError(R"({"tire": {"cx": 1.2, "ex": 1}})", "tire.ex");
+  EXPECT_NO_THROW(physics::loadCar(writeTemp("peak.json", R"({"tire": {"cy": 1.8, "ey": 1}})")));
+}

@@ -1,7 +1,6 @@
 // Physics that fails cleanly (issue 15): runs no test driver would choose. Each must either run
 // on sanely (finite state, on the ground) or stop with a named failure from Vehicle::health(),
-// never with a NaN carried along or a crash. "Physics blow-up" failures are the ones that must
-// not happen: they mean the integration went wrong, not the driving.
+// never with a NaN carried along or a crash.
 #include <btBulletDynamicsCommon.h>
 #include <gtest/gtest.h>
 
@@ -14,53 +13,22 @@
 #include "esp/mode.h"
 #include "game/sim/simulation.h"
 #include "physics/car_settings.h"
+#include "tests/game/sim/torture_drive.h"
 #include "tracks/track_builder.h"
 #include "tracks/track_spec.h"
 
 namespace game {
 namespace {
 
+using torture::drive;
+using torture::flatSetup;
+using torture::manual;
+using torture::Outcome;
+using torture::blewUp;
+
 using units::degToRad;
 using units::kGravity_mps2;
 using units::kmhToMps;
-
-SimulationSetup flatSetup(double speed_mps, double mu = 1.0, double size_m = 1200) {
-  SimulationSetup s;
-  s.track = std::make_shared<tracks::Track>(tracks::Track::flat(size_m, mu, 2.0));
-  s.car = physics::loadCar(physics::defaultCarPath());
-  s.mode = esp::loadMode("off");
-  s.use_track_start = false;
-  s.start = tracks::StartPose{-0.4 * size_m, 0, 0, 0};
-  s.initial_speed_mps = speed_mps;
-  s.initial_gear = speed_mps > 60 ? 6 : speed_mps > 25 ? 4 : 1;
-  s.telemetry_hz = 0;
-  return s;
-}
-
-struct Outcome {
-  std::string failure;  // empty: ran on to the end
-  double seconds = 0;   // simulated
-  bool finite = true;   // every tick's state finite
-  double max_height_m = -1e9;  // highest chassis z above the start ground [m]
-};
-
-// Runs up to `seconds` with `command(t)`; stops at the first failure.
-Outcome drive(Simulation& sim, double seconds,
-              const std::function<input::DriverCommand(double)>& command) {
-  Outcome o;
-  const long long n = std::llround(seconds / sim.setup().step_s);
-  for (long long k = 0; k < n; ++k) {
-    const bool ok = sim.step(command(sim.time_s()));
-    const auto& s = sim.state();
-    o.finite = o.finite && std::isfinite(s.x_m) && std::isfinite(s.y_m) && std::isfinite(s.z_m) &&
-               std::isfinite(s.speed_mps) && std::isfinite(s.yaw_rate_radps);
-    o.max_height_m = std::max(o.max_height_m, s.z_m);
-    if (!ok) break;
-  }
-  o.failure = sim.failure();
-  o.seconds = sim.time_s();
-  return o;
-}
 
 // Moves the chassis up by `dz_m` (the start pose is always on the ground).
 void lift(Simulation& sim, double dz_m) {
@@ -73,17 +41,7 @@ void lift(Simulation& sim, double dz_m) {
 
 void expectNoBlowUp(const Outcome& o) {
   EXPECT_TRUE(o.finite) << "a non-finite state was carried on";
-  EXPECT_EQ(o.failure.find("physics blow-up"), std::string::npos) << o.failure;
-}
-
-input::DriverCommand manual(int gear, double throttle, double brake = 0, double steer = 0) {
-  input::DriverCommand c;
-  c.gear = gear;
-  c.auto_shift = false;
-  c.throttle = throttle;
-  c.brake = brake;
-  c.steer_wheel_rad = steer;
-  return c;
+  EXPECT_FALSE(blewUp(o)) << o.failure;
 }
 
 // Dropped from 5 m: it lands (1.0 s of free fall, 9.9 m/s at impact) and settles to the same
@@ -162,6 +120,25 @@ TEST(Torture, ReverseGearAtSpeed) {
   EXPECT_EQ(o.failure, "");
   EXPECT_LT(sim.state().vx_mps, kmhToMps(100) - 5) << "reverse drive did not slow the car";
   EXPECT_TRUE(std::isfinite(sim.state().engine_rpm));
+}
+
+// A handbrake-style rear lock at 200 km/h: every bit of brake on the rear axle (brake_front_share
+// 0), full pedal and a touch of steering, so the locked rear comes round. Spinning is expected;
+// a blow-up is not. Sliding or spinning, the car cannot lose speed faster than μ g.
+TEST(Torture, RearLockAt200Kmh) {
+  SimulationSetup setup = flatSetup(kmhToMps(200), 1.0, 2400);
+  setup.car.brake_front_share = 0;
+  Simulation sim(setup);
+  const auto lock = [](double t) { return manual(6, 0, 1, t < 0.5 ? degToRad(20) : 0); };
+  // No tyre gives more than about 1.1 μ g (load sensitivity, downforce): after 4.5 s at most
+  // 1.1 g × 4.5 s = 48.6 m/s of the 55.6 m/s can be gone.
+  const Outcome early = drive(sim, 4.5, lock);
+  expectNoBlowUp(early);
+  EXPECT_GT(sim.state().speed_mps, kmhToMps(200) - 1.1 * kGravity_mps2 * 4.5);
+  const Outcome o = drive(sim, 7.5, lock);
+  expectNoBlowUp(o);
+  EXPECT_TRUE(o.failure.empty() || o.failure == "rolled over") << o.failure;
+  EXPECT_LT(sim.state().speed_mps, 1.0) << "a locked rear axle and a spinning car still stop";
 }
 
 // μ 0.05 (wet ice) everywhere, full throttle and a steering sweep: nothing grips, nothing breaks.
