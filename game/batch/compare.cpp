@@ -1,5 +1,7 @@
 #include "game/batch/compare.h"
 
+#include <sched.h>
+
 #include <unistd.h>
 
 #include <algorithm>
@@ -26,6 +28,7 @@
 #include "game/report/lap_book.h"
 #include "game/report/mat_writer.h"
 #include "common/atomic_file.h"
+#include "game/batch/batch_files.h"
 #include "game/report/plots.h"
 #include "game/report/report.h"
 #include "game/report/telemetry_csv.h"
@@ -61,6 +64,10 @@ std::string gearName(int g) {
   return std::to_string(g) + "th";
 }
 
+}  // namespace
+
+namespace batch {
+
 std::string localDate() {
   const std::time_t now = std::time(nullptr);
   std::tm tm{};
@@ -70,6 +77,10 @@ std::string localDate() {
   return buf;
 }
 
+fs::path outDirOr(const std::string& out_dir) {
+  return out_dir.empty() ? fs::path("out") / ("compare-" + localDate()) : fs::path(out_dir);
+}
+
 std::string readFile(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
   std::stringstream ss;
@@ -77,7 +88,6 @@ std::string readFile(const fs::path& p) {
   return ss.str();
 }
 
-// Files left by an invocation that was killed mid-write: never a result, always safe to remove.
 void removeStaleTemporaries(const fs::path& dir) {
   std::error_code ec;
   if (!fs::exists(dir, ec)) return;
@@ -87,6 +97,12 @@ void removeStaleTemporaries(const fs::path& dir) {
       fs::remove(it->path(), ec);
   }
 }
+
+}  // namespace batch
+
+namespace {
+
+using batch::readFile;
 
 // ---- progress ------------------------------------------------------------------------------
 
@@ -221,8 +237,10 @@ void addTrack(Plot& plot, const tracks::Track& track, double x0, double x1, doub
   if (!cones.x.empty()) plot.points.push_back(cones);
 }
 
-std::vector<PlotRef> makePlots(const std::string& manoeuvre, const std::vector<const RunRecord*>& runs,
-                               const fs::path& out_dir, TrackLibrary& library) {
+}  // namespace
+
+std::vector<PlotRef> batch::makePlots(const std::string& manoeuvre, const std::vector<const RunRecord*>& runs,
+                                      const fs::path& out_dir, TrackLibrary& library) {
   std::vector<PlotRef> refs;
   std::vector<const RunRecord*> with;
   for (const RunRecord* r : runs)
@@ -329,10 +347,57 @@ std::vector<PlotRef> makePlots(const std::string& manoeuvre, const std::vector<c
 
 // ---- one run -------------------------------------------------------------------------------
 
-// Relative wall time of a run (game/manoeuvres/registry.cpp), so the longest start first.
-double expectedCost(const RunSettings& s) {
+double batch::expectedCost(const RunSettings& s) {
   const ManoeuvreInfo& m = findManoeuvre(s.manoeuvre);
   return m.cost * (s.find_max_speed ? kLimitSearchCost : 1.0) * std::max(1, s.laps);
+}
+
+RunResult batch::lapBookRun(const json& result, const RunSpec& spec) {
+  RunResult r;
+  r.manoeuvre = result.value("manoeuvre", std::string());
+  if (r.manoeuvre.empty()) r.manoeuvre = spec.settings.manoeuvre;
+  r.mode = result.value("mode", std::string());
+  if (r.mode.empty()) r.mode = spec.settings.mode;
+  // A run that threw has only what its spec said: no track, driver or hashes (as before).
+  r.track = result.value("track", std::string());
+  r.driver = result.value("driver", std::string());
+  r.aggressiveness = result.value("aggressiveness", 1.0);
+  r.completed = result.value("completed", false);
+  r.spun = result.value("spun", false);
+  r.cones_hit = result.value("cones_hit", 0);
+  r.time_s = result.value("time_s", 0.0);
+  r.failure = result.value("failure", std::string());
+  r.car_hash = result.value("car_hash", std::string());
+  r.mode_hash = result.value("mode_hash", std::string());
+  // JSON has no NaN: a sector line never crossed is written as null and read back as NaN
+  // (the lap book skips it, as it skips the NaN itself).
+  auto number = [](const json& v) { return v.is_number() ? v.get<double>() : std::nan(""); };
+  if (const auto it = result.find("laps_s"); it != result.end() && it->is_array())
+    for (const json& v : *it) r.laps_s.push_back(number(v));
+  if (const auto it = result.find("sectors_s"); it != result.end() && it->is_array())
+    for (const json& lap : *it) {
+      r.sectors_s.emplace_back();
+      if (lap.is_array())
+        for (const json& v : lap) r.sectors_s.back().push_back(number(v));
+    }
+  return r;
+}
+
+std::string batch::lapBookKey(const std::string& batch_id, const std::string& run_id) {
+  return batch_id + "/" + run_id;
+}
+
+namespace {
+
+using batch::expectedCost;
+
+// Cores this process may run on: the affinity mask, which a Slurm allocation, `taskset` or a
+// cpuset narrow (hardware_concurrency() counts every core of the node).
+int usableCores() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof set, &set) == 0 && CPU_COUNT(&set) > 0) return CPU_COUNT(&set);
+  return int(std::max(1u, std::thread::hardware_concurrency()));
 }
 
 json withoutTiming(json j) {
@@ -423,12 +488,58 @@ std::vector<RunSpec> buildMatrix(const CompareSettings& settings) {
   return specs;
 }
 
+// ---- the folder's files -------------------------------------------------------------------
+
+void batch::writeFolderFiles(const fs::path& dir, const std::vector<RunRecord>& records,
+                             const std::vector<PlotRef>& plots, const CompareSummary& summary, const json& timing,
+                             const std::string& note) {
+  // results.json holds no timing, so it is the same for any --jobs; timing.json has it.
+  json results = json::array();
+  for (const RunRecord& r : records) results.push_back(r.result);
+  esplab::writeFileAtomic((dir / "results.json").string(), results.dump(2) + "\n");
+  esplab::writeFileAtomic((dir / "results.csv").string(), resultsCsv(records));
+  esplab::writeFileAtomic((dir / "timing.json").string(), timing.dump(2) + "\n");
+  esplab::writeFileAtomic((dir / "report.html").string(), reportHtml(records, plots, summary, note));
+}
+
+void batch::printTables(const std::vector<RunRecord>& records, std::ostream& out) {
+  for (const ManoeuvreInfo& info : manoeuvreList()) {
+    const std::string& m = info.name;
+    std::vector<const RunRecord*> group;
+    for (const RunRecord& r : records)
+      if (r.spec.settings.manoeuvre == m) group.push_back(&r);
+    if (group.empty()) continue;
+    const std::string ours = textTable(manoeuvreTable(m, group));
+    const ThesisTable* th = thesisTableFor(m);
+    out << (th ? besideText(ours, textTable(thesisTable(*th))) : ours) << "\n";
+  }
+}
+
 // ---- the batch -----------------------------------------------------------------------------
 
 CompareSummary runCompare(const CompareSettings& settings, TrackLibrary& library, const RunFunction& run, std::ostream& out,
                           std::ostream& err, const std::atomic<bool>* stop) {
   const auto batch_start = Clock::now();
-  const std::vector<RunSpec> matrix = buildMatrix(settings);
+  const ShardSpec shard = settings.shard;
+  if (shard.sharded() && (shard.index < 1 || shard.index > shard.count))
+    throw std::invalid_argument("--shard " + shard.text() + ": K must be in 1.." + std::to_string(shard.count));
+  // A shard runs its slice of the whole matrix; everything below sees only that slice.
+  std::vector<RunSpec> matrix = buildMatrix(settings);
+  json shard_record;
+  if (shard.sharded()) {
+    const json identity = batch::matrixIdentity(settings, matrix);
+    const std::vector<int> deal = dealShards(matrix, shard.count);
+    std::vector<RunSpec> mine;
+    json ids = json::array();
+    for (size_t i = 0; i < matrix.size(); ++i)
+      if (deal[i] == shard.index) {
+        ids.push_back(matrix[i].id);
+        mine.push_back(std::move(matrix[i]));
+      }
+    matrix = std::move(mine);
+    shard_record = {{"shard", shard.index},  {"of", shard.count}, {"fingerprint", batch::fingerprintOf(identity)},
+                    {"matrix", identity},    {"runs", ids},       {"complete", false}};
+  }
   CompareSummary summary;
   summary.runs = int(matrix.size());
 
@@ -437,11 +548,33 @@ CompareSummary runCompare(const CompareSettings& settings, TrackLibrary& library
     dir = settings.resume_dir;
     if (!fs::is_directory(dir)) throw std::invalid_argument("--resume " + settings.resume_dir + ": no such folder");
   } else {
-    dir = settings.out_dir.empty() ? fs::path("out") / ("compare-" + localDate()) : fs::path(settings.out_dir);
+    dir = batch::outDirOr(settings.out_dir);
   }
   summary.out_dir = dir.string();
+  const fs::path shard_file = dir / batch::kShardFile;
+  if (!settings.resume_dir.empty() && fs::exists(shard_file)) {
+    // A resumed shard must be the same slice of the same matrix: mixing would leave runs of
+    // other options in the shard, and the merge could not tell.
+    json found;
+    try {
+      found = json::parse(readFile(shard_file));
+    } catch (const std::exception& e) {
+      throw std::invalid_argument(shard_file.string() + ": not JSON (" + e.what() + ")");
+    }
+    const std::string was = std::to_string(found.value("shard", 0)) + "/" + std::to_string(found.value("of", 0));
+    if (!shard.sharded())
+      throw std::invalid_argument(settings.resume_dir + ": this folder is shard " + was +
+                                  "; resume it with --shard " + was + " and its options");
+    if (was != shard.text())
+      throw std::invalid_argument(settings.resume_dir + ": this folder is shard " + was + ", not --shard " +
+                                  shard.text());
+    const std::string diff = batch::identityDifference(shard_record["matrix"], found.value("matrix", json::object()));
+    if (!diff.empty())
+      throw std::invalid_argument(settings.resume_dir + ": shard " + was + " was started with other options (" +
+                                  diff + ")");
+  }
   fs::create_directories(dir / "runs");
-  removeStaleTemporaries(dir);
+  batch::removeStaleTemporaries(dir);
   // Names this batch in the lap book (batch_key); a resumed batch keeps the id it started with.
   const fs::path batch_id_file = dir / "batch-id";
   std::string batch_id;
@@ -456,6 +589,7 @@ CompareSummary runCompare(const CompareSettings& settings, TrackLibrary& library
     batch_id = buf;
     esplab::writeFileAtomic(batch_id_file.string(), batch_id + "\n");
   }
+  if (shard.sharded()) esplab::writeFileAtomic(shard_file.string(), shard_record.dump(2) + "\n");
   const bool telemetry = settings.telemetry_hz > 0;
 
   std::vector<RunRecord> records(matrix.size());
@@ -544,6 +678,8 @@ CompareSummary runCompare(const CompareSettings& settings, TrackLibrary& library
         rec.timing = j.value("timing", json::object());
         rec.result = withoutTiming(j);
       }
+      // When the run ended: its lap-book time, here and in a merge of this shard (timing.json).
+      rec.timing["finished_at"] = utcTimestamp();
       rec.result["id"] = rec.spec.id;
       rec.result["label"] = rec.spec.label;
       rec.telemetry = std::move(r.telemetry);
@@ -564,10 +700,9 @@ CompareSummary runCompare(const CompareSettings& settings, TrackLibrary& library
         // book exactly once.
         if (book) {
           std::lock_guard<std::mutex> lock(book_mutex);
-          r.telemetry.clear();
-          if (r.manoeuvre.empty()) r.manoeuvre = rec.spec.settings.manoeuvre;
-          if (r.mode.empty()) r.mode = rec.spec.settings.mode;
-          book->record(r, "compare", "", batch_id + "/" + rec.spec.id);
+          // The row from the run's results.json entry, as a merge of this shard makes it.
+          book->record(batch::lapBookRun(rec.result, rec.spec), "compare", rec.timing.value("finished_at", ""),
+                       batch::lapBookKey(batch_id, rec.spec.id));
         }
         if (!threw) {
           json full = rec.result;
@@ -594,7 +729,7 @@ CompareSummary runCompare(const CompareSettings& settings, TrackLibrary& library
     }
   };
 
-  const int hw = int(std::max(1u, std::thread::hardware_concurrency()));
+  const int hw = usableCores();
   const int jobs = std::max(1, std::min(settings.jobs > 0 ? settings.jobs : hw, int(std::max<size_t>(1, todo.size()))));
   Progress progress(err, settings.progress, summary.runs, summary.resumed);
   if (summary.resumed > 0)
@@ -609,8 +744,10 @@ CompareSummary runCompare(const CompareSettings& settings, TrackLibrary& library
   std::set<std::string> plotted;
   std::vector<std::string> plot_errors;
   double plot_wall_s = 0;  // main-thread time spent plotting [s]
+  // A shard has only part of a manoeuvre's runs: the merge, which has them all, draws the plots.
+  const bool plots_wanted = settings.plots && telemetry && !shard.sharded();
   auto plotReadyGroups = [&] {
-    if (!settings.plots || !telemetry || stopRequested()) return;
+    if (!plots_wanted || stopRequested()) return;
     for (const ManoeuvreInfo& info : manoeuvreList()) {
       const std::string& m = info.name;
       if (plotted.count(m)) continue;
@@ -625,7 +762,7 @@ CompareSummary runCompare(const CompareSettings& settings, TrackLibrary& library
       plotted.insert(m);
       const auto t0 = Clock::now();
       try {
-        for (PlotRef& p : makePlots(m, group, dir, library)) plots.push_back(std::move(p));
+        for (PlotRef& p : batch::makePlots(m, group, dir, library)) plots.push_back(std::move(p));
         plot_wall_s += std::chrono::duration<double>(Clock::now() - t0).count();
       } catch (const std::exception& e) {
         plot_errors.push_back(m + " plots: " + e.what());
@@ -674,6 +811,8 @@ CompareSummary runCompare(const CompareSettings& settings, TrackLibrary& library
     summary.run_wall_s += records[i].timing.value("wall_s", 0.0);
   }
   const int done_count = int(std::count(done.begin(), done.end(), 1));
+  // A shard resumes with its slice and the options it started with.
+  const std::string shard_hint = shard.sharded() ? "--shard " + shard.text() + " <its options> " : "";
   if (out_of_space.load()) {
     summary.out_of_space = true;
     summary.wall_s = std::chrono::duration<double>(Clock::now() - batch_start).count();
@@ -681,14 +820,14 @@ CompareSummary runCompare(const CompareSettings& settings, TrackLibrary& library
     for (size_t i = 0; i < records.size(); ++i) saved += done[i] && !write_failed[i];
     err << "esplab compare: " << out_of_space_error << "\nesplab compare: stopped: " << saved
         << " of " << summary.runs << " runs are saved; free space, then finish with: esplab "
-        << "compare --resume " << summary.out_dir << "\n";
+        << "compare " << shard_hint << "--resume " << summary.out_dir << "\n";
     return summary;
   }
   if (done_count < summary.runs) {
     summary.interrupted = true;
     summary.wall_s = std::chrono::duration<double>(Clock::now() - batch_start).count();
     err << "esplab compare: interrupted, " << done_count << " of " << summary.runs
-        << " runs done; finish with: esplab compare --resume " << summary.out_dir << "\n";
+        << " runs done; finish with: esplab compare " << shard_hint << "--resume " << summary.out_dir << "\n";
     return summary;
   }
   plotReadyGroups();
@@ -697,12 +836,9 @@ CompareSummary runCompare(const CompareSettings& settings, TrackLibrary& library
   for (size_t i = 0; i < records.size(); ++i)
     if (!records[i].ok() || write_failed[i]) ++summary.failed;
 
-  // results.json holds no timing, so it is the same for any --jobs; timing.json has it.
-  json results = json::array();
   json timing = json::object();
   json per_run = json::array();
   for (const RunRecord& r : records) {
-    results.push_back(r.result);
     json t = r.timing;
     t["id"] = r.spec.id;
     t["resumed"] = r.resumed;
@@ -719,23 +855,14 @@ CompareSummary runCompare(const CompareSettings& settings, TrackLibrary& library
                      {"run_wall_s", summary.run_wall_s}, {"plot_wall_s", plot_wall_s},
                      {"plots", plots.size()}, {"realtime_factor", rtf}, {"jobs", jobs},
                      {"executed", summary.executed}, {"resumed", summary.resumed}};
-  esplab::writeFileAtomic((dir / "results.json").string(), results.dump(2) + "\n");
-  esplab::writeFileAtomic((dir / "results.csv").string(), resultsCsv(records));
-  esplab::writeFileAtomic((dir / "timing.json").string(), timing.dump(2) + "\n");
-  esplab::writeFileAtomic((dir / "report.html").string(), reportHtml(records, plots, summary, note));
-
-  if (settings.print_tables) {
-    for (const ManoeuvreInfo& info : manoeuvreList()) {
-      const std::string& m = info.name;
-      std::vector<const RunRecord*> group;
-      for (const RunRecord& r : records)
-        if (r.spec.settings.manoeuvre == m) group.push_back(&r);
-      if (group.empty()) continue;
-      const std::string ours = textTable(manoeuvreTable(m, group));
-      const ThesisTable* th = thesisTableFor(m);
-      out << (th ? besideText(ours, textTable(thesisTable(*th))) : ours) << "\n";
-    }
+  batch::writeFolderFiles(dir, records, plots, summary, timing, note);
+  if (shard.sharded() && write_errors.empty()) {
+    // Last, and only when every run's files were written: the merge takes a shard only once
+    // this says so (a run whose files failed is done again by --resume).
+    shard_record["complete"] = true;
+    esplab::writeFileAtomic(shard_file.string(), shard_record.dump(2) + "\n");
   }
+  if (settings.print_tables) batch::printTables(records, out);
   for (const std::string& e : write_errors) err << "esplab compare: " << e << "\n";
   for (const std::string& e : plot_errors) err << "esplab compare: " << e << "\n";
   out << summary.runs << " runs, " << summary.failed << " failed. " << note << "\n"

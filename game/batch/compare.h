@@ -14,6 +14,11 @@
 //   DIR/plots/<manoeuvre>-<signal>.{png,svg}
 //
 // Every file appears atomically; `resume_dir` skips runs whose runs/<id>.json exists.
+//
+// Beyond one machine (issue 14): `shard` runs one slice of the matrix into a shard folder (the
+// layout above for its runs, no plots, plus DIR/shard.json), and mergeCompare() joins the N
+// shard folders into the folder one machine would have written. The deal, the shard record and
+// the merge's checks are described in game/batch/shard.cpp and merge.cpp.
 #include <atomic>
 #include <functional>
 #include <iosfwd>
@@ -28,6 +33,18 @@
 #include "game/sim/run_result.h"
 
 namespace game {
+
+// One slice of the run matrix: shard `index` of `count` (compare --shard K/N).
+struct ShardSpec {
+  int index = 0;  // K, 1-based [1, count]
+  int count = 0;  // N [1, ...]; 0 = the whole matrix, not sharded
+  bool sharded() const { return count > 0; }
+  std::string text() const { return std::to_string(index) + "/" + std::to_string(count); }
+};
+
+// Parses "K/N" (two decimal integers, 1 <= K <= N). Throws std::invalid_argument naming the
+// value and what is wrong with it.
+ShardSpec parseShard(const std::string& text);
 
 struct CompareSettings {
   std::vector<std::string> manoeuvres;  // subset of the default matrix, in its order; empty = all
@@ -48,6 +65,19 @@ struct CompareSettings {
   // Per-run watchdog [s of wall time]: a run past it fails with a reason and the batch goes on.
   // A race lap takes about 1 s here and the longest run (a limit search) under a minute.
   double wall_limit_s = 600;
+  ShardSpec shard;                      // run only this slice of the matrix; count 0 = all of it
+};
+
+// Joins shard folders (compare --merge): the same results.json, results.csv, report.html,
+// plots and per-run files as one unsharded batch with the shards' options, plus merge.json.
+struct MergeSettings {
+  std::vector<std::string> shard_dirs;  // the N shard folders of one matrix, in any order
+  std::string out_dir;                  // "" = out/compare-<YYYY-MM-DD>; must not be a shard folder
+  std::string db_path;                  // lap book file; "" = defaultLapBookPath()
+  bool lap_book = true;                 // store every run in the lap book (once, however often merged)
+  bool plots = true;                    // PNG + SVG plots (need the shards' telemetry)
+  bool progress = true;                 // what the merge does, on stderr
+  bool print_tables = true;             // the per-manoeuvre tables on `out`
 };
 
 
@@ -56,6 +86,10 @@ struct CompareSettings {
 // (esplab::LoadError).
 std::vector<RunSpec> buildMatrix(const CompareSettings& settings);
 
+// Which shard (1..count) runs each run of `matrix` (same index). Depends on the matrix only, so
+// machines that never talk to each other make the same deal (game/batch/shard.cpp says how).
+std::vector<int> dealShards(const std::vector<RunSpec>& matrix, int count);
+
 using RunFunction = std::function<RunResult(const RunSettings&, TrackLibrary&)>;
 
 // Runs the batch with `run` (runManoeuvre in the CLI; tests may pass a synthetic one), writes
@@ -63,5 +97,12 @@ using RunFunction = std::function<RunResult(const RunSettings&, TrackLibrary&)>;
 // `stop` may be set from another thread (or a signal handler) to stop after the runs in flight.
 CompareSummary runCompare(const CompareSettings& settings, TrackLibrary& library, const RunFunction& run, std::ostream& out,
                           std::ostream& err, const std::atomic<bool>* stop = nullptr);
+
+// Checks every shard folder before writing anything: a folder that is no shard, a shard
+// that is incomplete, given twice, missing, or from another matrix throws std::invalid_argument
+// with one line naming the folder and the problem (the CLI exits 2); nothing in out_dir is
+// touched then. Prints tables and totals on `out` as runCompare does.
+CompareSummary mergeCompare(const MergeSettings& settings, TrackLibrary& library, std::ostream& out,
+                            std::ostream& err);
 
 }  // namespace game

@@ -4,6 +4,8 @@
 #include <iostream>
 #include <memory>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "game/cli/commands.h"
 #include "game/batch/compare.h"
@@ -52,31 +54,46 @@ void addCompareCommand(CLI::App& app, int& exit_code) {
   auto no_plots = std::make_shared<bool>(false);
   auto no_mat = std::make_shared<bool>(false);
   auto quiet = std::make_shared<bool>(false);
+  auto shard = std::make_shared<std::string>();
+  auto merge_dirs = std::make_shared<std::vector<std::string>>();
   CLI::App* cmd = app.add_subcommand(
       "compare",
       "Run the thesis's ESP-mode comparison (brake, accel, skidpad, lane-change, slalom, race, split-mu, "
       "fmvss126): tables beside the thesis's, plots, .mat/.csv telemetry and report.html");
-  cmd->add_option("--manoeuvres", s->manoeuvres, "only these manoeuvres (comma-separated)")->delimiter(',');
-  cmd->add_option("--modes", s->modes, "use these modes (names or .json files) for every manoeuvre")->delimiter(',');
-  cmd->add_option("--aggressiveness", s->aggressiveness,
+  CLI::Option* manoeuvres_opt = cmd->add_option("--manoeuvres", s->manoeuvres, "only these manoeuvres (comma-separated)")->delimiter(',');
+  CLI::Option* modes_opt = cmd->add_option("--modes", s->modes, "use these modes (names or .json files) for every manoeuvre")->delimiter(',');
+  CLI::Option* aggressiveness_opt = cmd->add_option("--aggressiveness", s->aggressiveness,
                   "path-driver factors (default: 0.95,1.08 for race; the manoeuvre's own elsewhere)")
       ->delimiter(',')
       ->check(CLI::Range(0.3, 2.0));
   cmd->add_option("--jobs,-j", s->jobs, "worker threads (default: all cores)")->check(CLI::NonNegativeNumber);
   cmd->add_option("--out", s->out_dir, "output folder (default: out/compare-<YYYY-MM-DD>)");
-  cmd->add_option("--resume", s->resume_dir, "finish the batch in this output folder, skipping runs already done");
+  CLI::Option* resume_opt = cmd->add_option("--resume", s->resume_dir, "finish the batch in this output folder, skipping runs already done");
   cmd->add_option("--db", s->db_path, "lap book (default: $XDG_DATA_HOME/esplab/laps.sqlite)");
   cmd->add_flag("--no-lap-book", *no_lap_book, "do not store the runs in the lap book");
-  cmd->add_option("--wall-limit-s", s->wall_limit_s,
+  CLI::Option* wall_limit_opt = cmd->add_option("--wall-limit-s", s->wall_limit_s,
                   "watchdog per run [s of wall time]: a run past it fails with a reason, the batch goes on")
       ->check(CLI::Range(1.0, 1e6));
-  cmd->add_option("--telemetry-hz", s->telemetry_hz, "telemetry rate [Hz]; 0 = no telemetry, .mat files or plots")
+  CLI::Option* telemetry_opt = cmd->add_option("--telemetry-hz", s->telemetry_hz, "telemetry rate [Hz]; 0 = no telemetry, .mat files or plots")
       ->check(CLI::Range(0.0, 1000.0));
   cmd->add_flag("--no-plots", *no_plots, "skip the PNG/SVG plots");
-  cmd->add_flag("--no-mat", *no_mat, "skip the MATLAB .mat files");
-  cmd->add_flag("--quick", s->quick, "20 Hz telemetry and one race lap (smoke tests)");
+  CLI::Option* no_mat_opt = cmd->add_flag("--no-mat", *no_mat, "skip the MATLAB .mat files");
+  CLI::Option* quick_opt = cmd->add_flag("--quick", s->quick, "20 Hz telemetry and one race lap (smoke tests)");
   cmd->add_flag("--quiet,-q", *quiet, "no progress output");
-  cmd->callback([s, no_lap_book, no_plots, no_mat, quiet, &exit_code] {
+  CLI::Option* shard_opt = cmd->add_option(
+      "--shard", *shard,
+      "run only slice K of N of the matrix (K in 1..N) into --out, for a cluster; join the N folders with --merge "
+      "(README \"Sweeps on a cluster\")");
+  CLI::Option* merge_opt = cmd->add_option(
+      "--merge", *merge_dirs,
+      "join these shard folders (compare --shard K/N) into --out: the results, report, plots and lap-book rows of "
+      "one unsharded batch; the matrix options come from the shards");
+  merge_opt->expected(1, -1);
+  // A merge takes its matrix from the shards: options that shape a matrix would be ignored.
+  for (CLI::Option* o : {shard_opt, resume_opt, manoeuvres_opt, modes_opt, aggressiveness_opt, wall_limit_opt,
+                         telemetry_opt, no_mat_opt, quick_opt})
+    merge_opt->excludes(o);
+  cmd->callback([s, no_lap_book, no_plots, no_mat, quiet, shard, merge_dirs, &exit_code] {
     CompareSettings settings = *s;
     settings.lap_book = !*no_lap_book;
     settings.plots = !*no_plots;
@@ -84,6 +101,20 @@ void addCompareCommand(CLI::App& app, int& exit_code) {
     settings.progress = !*quiet;
     CompareSummary summary;
     try {
+      if (!merge_dirs->empty()) {
+        MergeSettings merge;
+        merge.shard_dirs = *merge_dirs;
+        merge.out_dir = settings.out_dir;
+        merge.db_path = settings.db_path;
+        merge.lap_book = settings.lap_book;
+        merge.plots = settings.plots;
+        merge.progress = settings.progress;
+        TrackLibrary library;
+        summary = mergeCompare(merge, library, std::cout, std::cerr);
+        exit_code = summary.failed > 0 ? 1 : 0;
+        return;
+      }
+      if (!shard->empty()) settings.shard = parseShard(*shard);
       StopSignals signals;
       TrackLibrary library;
       summary = runCompare(settings, library, runManoeuvre, std::cout, std::cerr, &g_stop);

@@ -1,0 +1,63 @@
+#pragma once
+// Internal to game/batch: what runCompare (compare.cpp) and mergeCompare (merge.cpp) both read
+// and write, so that a merged folder is written by the very code that writes an unsharded one.
+#include <filesystem>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "game/batch/compare.h"
+#include "game/report/report.h"
+
+namespace game::batch {
+
+// The shard record in a shard folder (written by runCompare, read by mergeCompare and --resume):
+//   {"shard": K, "of": N, "fingerprint": "<hex>", "matrix": <matrixIdentity>,
+//    "runs": [ids of this shard, matrix order], "complete": false until every run is done}
+inline constexpr const char* kShardFile = "shard.json";
+// The merged folder's record of where its runs came from (written last by mergeCompare).
+inline constexpr const char* kMergeFile = "merge.json";
+
+std::string readFile(const std::filesystem::path& p);
+std::string localDate();
+// "out/compare-<YYYY-MM-DD>" when `out_dir` is "", else out_dir.
+std::filesystem::path outDirOr(const std::string& out_dir);
+// Files left by an invocation that was killed mid-write: never a result, always safe to remove.
+void removeStaleTemporaries(const std::filesystem::path& dir);
+
+// Relative wall time of a run (ManoeuvreInfo::cost, a limit search, laps): the runner starts the
+// longest first and dealShards() balances shards by it [-].
+double expectedCost(const RunSettings& s);
+
+// The plots of one manoeuvre (all its runs, matrix order) into dir/plots/.
+std::vector<PlotRef> makePlots(const std::string& manoeuvre, const std::vector<const RunRecord*>& runs,
+                               const std::filesystem::path& out_dir, TrackLibrary& library);
+// results.json (matrix order, no timing: the same for any --jobs or sharding), results.csv,
+// timing.json and report.html, each atomically.
+void writeFolderFiles(const std::filesystem::path& dir, const std::vector<RunRecord>& records,
+                      const std::vector<PlotRef>& plots, const CompareSummary& summary, const nlohmann::json& timing,
+                      const std::string& note);
+// The per-manoeuvre tables beside the thesis's.
+void printTables(const std::vector<RunRecord>& records, std::ostream& out);
+
+// The lap-book row of a run, made from its results.json entry alone, so that a merge stores
+// the row the shard's machine would have stored. Compare drivers are scripted: device "".
+RunResult lapBookRun(const nlohmann::json& result, const RunSpec& spec);
+// "<batch id>/<run id>": a run's key in the lap book (LapBook::record).
+std::string lapBookKey(const std::string& batch_id, const std::string& run_id);
+
+// What makes two shards parts of one matrix: the esplab version, the car and mode files'
+// hashes, the options that shape the matrix or its results, and the run ids in matrix order.
+// --jobs, --out, --db, --no-plots and progress are not part of it: they change no result.
+nlohmann::json matrixIdentity(const CompareSettings& settings, const std::vector<RunSpec>& matrix);
+// FNV-1a 64 of the identity's canonical text, in hex.
+std::string fingerprintOf(const nlohmann::json& identity);
+// The settings that rebuild the identity's matrix (buildMatrix).
+CompareSettings settingsFromIdentity(const nlohmann::json& identity);
+// The first difference between two identities, as "options.telemetry_hz: 20 here, 100 there"
+// ("" when they are equal).
+std::string identityDifference(const nlohmann::json& here, const nlohmann::json& there);
+
+}  // namespace game::batch

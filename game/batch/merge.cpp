@@ -1,0 +1,325 @@
+// `compare --merge DIR...`: N shard folders (compare --shard K/N) joined into the folder one
+// machine would have written for the same options (issue 14, "Beyond one machine").
+//
+// What is the same as an unsharded batch: results.json byte for byte (each run's entry is the
+// shard's, in matrix order), results.csv, the tables, report.html's tables and links, the plots
+// (drawn here: only the merge has every run of a manoeuvre), runs/, telemetry/, mat/, and the
+// lap-book rows. Each row is keyed by the shard's batch id and the run id, as the shard itself
+// keys it: a book the shards already wrote, or a second merge, gains no row.
+// What differs: timing.json (per run as measured on the shards, plus the shard of each run),
+// report.html's timing line, and merge.json, which records the shards merged.
+//
+// Every shard is read and checked before anything is written, so a refused merge leaves the
+// output folder as it was.
+#include <algorithm>
+#include <cctype>
+#include <chrono>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <set>
+#include <stdexcept>
+
+#include "common/atomic_file.h"
+#include "game/batch/batch_files.h"
+#include "game/batch/compare.h"
+#include "game/manoeuvres/manoeuvre.h"
+#include "game/report/lap_book.h"
+#include "game/report/telemetry_csv.h"
+
+namespace game {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+// A refused merge: one line naming the folder or file, and the problem.
+[[noreturn]] void refuse(const fs::path& where, const std::string& problem) {
+  throw std::invalid_argument(where.string() + ": " + problem);
+}
+
+struct ShardFolder {
+  fs::path dir;                      // as given on the command line
+  ShardSpec spec;                    // K/N from its shard.json
+  std::string fingerprint;
+  json identity;                     // matrixIdentity() of the whole matrix
+  std::vector<std::string> run_ids;  // this shard's runs, matrix order
+  std::string batch_id;              // its lap-book batch (DIR/batch-id)
+  std::map<std::string, json> result_of;  // run id -> results.json entry
+  std::map<std::string, json> timing_of;  // run id -> timing.json "runs" entry
+  json timing_total;                 // timing.json "total"
+};
+
+json parseFile(const fs::path& file) {
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec)) refuse(file, "missing");
+  try {
+    return json::parse(batch::readFile(file));
+  } catch (const json::exception& e) {
+    refuse(file, std::string("not JSON (") + e.what() + ")");
+  }
+}
+
+// shard.json and the files it vouches for; refuses a folder that is not a whole shard.
+ShardFolder readShard(const fs::path& dir) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) refuse(dir, "no such folder");
+  const fs::path record_file = dir / batch::kShardFile;
+  if (!fs::exists(record_file, ec))
+    refuse(dir, std::string("not a shard folder (no ") + batch::kShardFile +
+                    "; shards are written by esplab compare --shard K/N --out DIR)");
+  const json record = parseFile(record_file);
+  auto key = [&](const char* name, json::value_t type, const char* what) -> const json& {
+    if (!record.is_object() || !record.contains(name)) refuse(record_file, std::string("key '") + name + "': missing");
+    const json& v = record.at(name);
+    const bool ok = type == json::value_t::number_integer ? v.is_number_integer() : v.type() == type;
+    if (!ok) refuse(record_file, std::string("key '") + name + "': not " + what);
+    return v;
+  };
+  ShardFolder s;
+  s.dir = dir;
+  s.spec.index = key("shard", json::value_t::number_integer, "a whole number").get<int>();
+  s.spec.count = key("of", json::value_t::number_integer, "a whole number").get<int>();
+  if (s.spec.count < 1 || s.spec.index < 1 || s.spec.index > s.spec.count)
+    refuse(record_file, "shard " + s.spec.text() + ": K must be in 1..N");
+  s.fingerprint = key("fingerprint", json::value_t::string, "a string").get<std::string>();
+  s.identity = key("matrix", json::value_t::object, "an object");
+  const json& runs = key("runs", json::value_t::array, "an array");
+  const bool complete = key("complete", json::value_t::boolean, "true or false").get<bool>();
+  for (const json& id : runs) {
+    if (!id.is_string()) refuse(record_file, "key 'runs': not an array of run ids");
+    s.run_ids.push_back(id.get<std::string>());
+  }
+  if (batch::fingerprintOf(s.identity) != s.fingerprint)
+    refuse(record_file, "the fingerprint does not match the matrix recorded beside it (edited by hand?)");
+  if (!s.identity.contains("runs") || !s.identity.contains("options") || !s.identity.at("runs").is_array())
+    refuse(record_file, "key 'matrix': not a matrix identity");
+
+  if (!complete) {
+    int done = 0;
+    for (const std::string& id : s.run_ids) done += fs::exists(dir / "runs" / (id + ".json"), ec) ? 1 : 0;
+    refuse(dir, "shard " + s.spec.text() + " is incomplete (" + std::to_string(done) + " of " +
+                    std::to_string(s.run_ids.size()) + " runs done); finish it with: esplab compare --shard " +
+                    s.spec.text() + " <its options> --resume " + dir.string());
+  }
+
+  const fs::path batch_file = dir / "batch-id";
+  if (!fs::is_regular_file(batch_file, ec)) refuse(batch_file, "missing (the shard's lap-book batch id)");
+  s.batch_id = batch::readFile(batch_file);
+  while (!s.batch_id.empty() && std::isspace(static_cast<unsigned char>(s.batch_id.back()))) s.batch_id.pop_back();
+  if (s.batch_id.empty()) refuse(batch_file, "empty");
+
+  const fs::path results_file = dir / "results.json";
+  const json results = parseFile(results_file);
+  if (!results.is_array()) refuse(results_file, "not an array of runs");
+  std::vector<std::string> result_ids;
+  for (const json& r : results) {
+    if (!r.is_object() || !r.contains("id") || !r.at("id").is_string()) refuse(results_file, "a run without an id");
+    result_ids.push_back(r.at("id").get<std::string>());
+    s.result_of[result_ids.back()] = r;
+  }
+  if (result_ids != s.run_ids)
+    refuse(results_file, "its runs are not the " + std::to_string(s.run_ids.size()) + " runs " +
+                             batch::kShardFile + " lists (a folder written over by another batch?)");
+
+  const fs::path timing_file = dir / "timing.json";
+  const json timing = parseFile(timing_file);
+  if (!timing.is_object() || !timing.contains("runs") || !timing.at("runs").is_array())
+    refuse(timing_file, "key 'runs': missing or not an array");
+  for (const json& t : timing.at("runs"))
+    if (t.is_object() && t.contains("id") && t.at("id").is_string()) s.timing_of[t.at("id").get<std::string>()] = t;
+  s.timing_total = timing.value("total", json::object());
+  return s;
+}
+
+void createFolder(const fs::path& p) {
+  std::error_code ec;
+  fs::create_directories(p, ec);
+  if (ec) throw esplab::WriteError(p.string(), ec.message(), ec.value());
+}
+
+// A shard's file into the merged folder, appearing whole (temporary name, then rename).
+void copyAtomic(const fs::path& from, const fs::path& to) {
+  createFolder(to.parent_path());
+  const std::string tmp = esplab::temporaryPathFor(to.string());
+  std::error_code ec;
+  fs::copy_file(from, tmp, fs::copy_options::overwrite_existing, ec);
+  if (ec) {
+    std::error_code ignored;
+    fs::remove(tmp, ignored);
+    throw esplab::WriteError(to.string(), ec.message(), ec.value());
+  }
+  esplab::commitTemporary(tmp, to.string());
+}
+
+bool sameFolder(const fs::path& a, const fs::path& b) {
+  std::error_code ec;
+  const fs::path ca = fs::weakly_canonical(fs::absolute(a), ec), cb = fs::weakly_canonical(fs::absolute(b), ec);
+  return ca == cb;
+}
+
+}  // namespace
+
+CompareSummary mergeCompare(const MergeSettings& settings, TrackLibrary& library, std::ostream& out,
+                            std::ostream& err) {
+  const auto start = std::chrono::steady_clock::now();
+  if (settings.shard_dirs.empty()) throw std::invalid_argument("--merge: no shard folders given");
+
+  // ---- read and check every shard; nothing is written before all of them pass ----
+  std::vector<ShardFolder> shards;
+  for (const std::string& d : settings.shard_dirs) {
+    for (const ShardFolder& s : shards)
+      if (sameFolder(s.dir, d)) refuse(d, "given twice");
+    shards.push_back(readShard(d));
+  }
+  const ShardFolder& first = shards.front();
+  const int count = first.spec.count;
+  std::map<int, const ShardFolder*> by_index;
+  for (const ShardFolder& s : shards) {
+    if (s.spec.count != first.spec.count)
+      refuse(s.dir, "shard " + s.spec.text() + " is of another split than " + first.dir.string() + " (shard " +
+                        first.spec.text() + ")");
+    if (s.fingerprint != first.fingerprint)
+      refuse(s.dir, "shard " + s.spec.text() + " is of another matrix than " + first.dir.string() + " (" +
+                        batch::identityDifference(s.identity, first.identity) + ")");
+    const auto [it, fresh] = by_index.emplace(s.spec.index, &s);
+    if (!fresh) refuse(s.dir, "shard " + s.spec.text() + " given twice (also " + it->second->dir.string() + ")");
+  }
+  for (int k = 1; k <= count; ++k)
+    if (!by_index.count(k)) {
+      std::string given;
+      for (const auto& [index, s] : by_index) given += (given.empty() ? "" : ", ") + s->spec.text() + " " + s->dir.string();
+      throw std::invalid_argument("--merge: shard " + std::to_string(k) + "/" + std::to_string(count) +
+                                  " is missing (given: " + given + ")");
+    }
+
+  // The matrix the shards were cut from, rebuilt here: its specs name tracks and modes for the
+  // plots and tables. A different esplab could build another one from the same options.
+  const std::vector<RunSpec> matrix = buildMatrix(batch::settingsFromIdentity(first.identity));
+  std::vector<std::string> matrix_ids;
+  for (const RunSpec& r : matrix) matrix_ids.push_back(r.id);
+  if (json(matrix_ids) != first.identity.at("runs"))
+    refuse(first.dir, std::string("this esplab (") + ESPLAB_VERSION +
+                          ") builds another matrix from the shards' options; merge with the esplab that ran them (" +
+                          first.identity.value("esplab_version", "?") + ")");
+  std::map<std::string, const ShardFolder*> owner;  // run id -> the shard that ran it
+  for (const auto& [index, s] : by_index)
+    for (const std::string& id : s->run_ids) {
+      if (std::find(matrix_ids.begin(), matrix_ids.end(), id) == matrix_ids.end())
+        refuse(s->dir, "run '" + id + "' is not in the matrix");
+      const auto [it, fresh] = owner.emplace(id, s);
+      if (!fresh)
+        refuse(s->dir, "run '" + id + "' is in shard " + it->second->spec.text() + " (" + it->second->dir.string() +
+                           ") too: shards dealt by different esplab builds");
+    }
+  for (const std::string& id : matrix_ids)
+    if (!owner.count(id)) refuse(first.dir, "run '" + id + "' is in no shard");
+
+  const fs::path dir = batch::outDirOr(settings.out_dir);
+  for (const ShardFolder& s : shards)
+    if (sameFolder(s.dir, dir)) refuse(dir, "the output folder is one of the shards; merge into another folder");
+  std::error_code ec;
+  if (fs::exists(dir / batch::kShardFile, ec))
+    refuse(dir, std::string("the output folder is a shard folder (") + batch::kShardFile + "); merge into another folder");
+
+  std::vector<RunRecord> records(matrix.size());
+  for (size_t i = 0; i < matrix.size(); ++i) {
+    const ShardFolder& s = *owner.at(matrix[i].id);
+    RunRecord& r = records[i];
+    r.spec = matrix[i];
+    r.result = s.result_of.at(r.spec.id);
+    if (const auto t = s.timing_of.find(r.spec.id); t != s.timing_of.end()) {
+      r.timing = t->second;
+      r.timing.erase("id");
+      r.timing.erase("resumed");
+    }
+    // The telemetry as the shard wrote it: for the plots and the report's links.
+    const fs::path csv = s.dir / "telemetry" / (r.spec.id + ".csv");
+    if (fs::exists(csv, ec) && !parseTelemetryCsv(batch::readFile(csv), r.telemetry))
+      refuse(csv, "not a whole telemetry file; run the shard again with --shard " + s.spec.text() + " --resume " +
+                      s.dir.string());
+  }
+
+  // ---- write: the runs' files, the lap book, the plots, the folder's files, merge.json ----
+  if (settings.progress)
+    err << "esplab compare: merging " << count << " shard" << (count == 1 ? "" : "s") << " (" << matrix.size()
+        << " runs) into " << dir.string() << "\n";
+  createFolder(dir / "runs");
+  batch::removeStaleTemporaries(dir);
+  for (const RunRecord& r : records) {
+    const fs::path& from = owner.at(r.spec.id)->dir;
+    for (const fs::path& rel : {fs::path("runs") / (r.spec.id + ".json"), fs::path("telemetry") / (r.spec.id + ".csv"),
+                               fs::path("mat") / (r.spec.id + ".mat")})
+      if (fs::is_regular_file(from / rel, ec)) copyAtomic(from / rel, dir / rel);
+    // FMVSS 126's other traces (telemetry/<id>-runs/<run>.csv).
+    const fs::path series = fs::path("telemetry") / (r.spec.id + "-runs");
+    if (fs::is_directory(from / series, ec))
+      for (const auto& e : fs::directory_iterator(from / series))
+        if (e.is_regular_file() && e.path().filename().string().find(".tmp.") == std::string::npos)
+          copyAtomic(e.path(), dir / series / e.path().filename());
+  }
+  if (settings.lap_book) {
+    LapBook book(settings.db_path.empty() ? defaultLapBookPath() : settings.db_path);
+    for (const RunRecord& r : records)
+      book.record(batch::lapBookRun(r.result, r.spec), "compare", r.timing.value("finished_at", ""),
+                  batch::lapBookKey(owner.at(r.spec.id)->batch_id, r.spec.id));
+  }
+  std::vector<PlotRef> plots;
+  std::vector<std::string> plot_errors;
+  const auto plot_start = std::chrono::steady_clock::now();
+  if (settings.plots)
+    for (const ManoeuvreInfo& info : manoeuvreList()) {
+      std::vector<const RunRecord*> group;
+      for (const RunRecord& r : records)
+        if (r.spec.settings.manoeuvre == info.name) group.push_back(&r);
+      if (group.empty()) continue;
+      try {
+        for (PlotRef& p : batch::makePlots(info.name, group, dir, library)) plots.push_back(std::move(p));
+      } catch (const std::exception& e) {
+        plot_errors.push_back(info.name + " plots: " + e.what());
+      }
+    }
+  const double plot_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - plot_start).count();
+
+  CompareSummary summary;
+  summary.out_dir = dir.string();
+  summary.runs = int(records.size());
+  json per_run = json::array();
+  for (const RunRecord& r : records) {
+    if (!r.ok()) ++summary.failed;
+    summary.simulated_s += r.timing.value("simulated_s", 0.0);
+    summary.run_wall_s += r.timing.value("wall_s", 0.0);
+    json t = r.timing;
+    t["id"] = r.spec.id;
+    t["shard"] = owner.at(r.spec.id)->spec.index;
+    per_run.push_back(t);
+  }
+  // From the shards' figures only, so that any order of the same shards writes the same report.
+  char note[256];
+  std::snprintf(note, sizeof note, "Merged from %d shard%s: simulated %.1f s in %.2f s of run wall time on the shards.",
+                count, count == 1 ? "" : "s", summary.simulated_s, summary.run_wall_s);
+  json shard_list = json::array();
+  for (const auto& [index, s] : by_index)
+    shard_list.push_back({{"shard", s->spec.text()}, {"dir", s->dir.string()}, {"batch_id", s->batch_id},
+                          {"total", s->timing_total}});
+  summary.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  json timing = {{"runs", per_run},
+                 {"shards", shard_list},
+                 {"total",
+                  {{"simulated_s", summary.simulated_s}, {"run_wall_s", summary.run_wall_s},
+                   {"plot_wall_s", plot_wall_s}, {"plots", plots.size()}, {"merge_wall_s", summary.wall_s},
+                   {"shards", count}}}};
+  batch::writeFolderFiles(dir, records, plots, summary, timing, note);
+  json merge_record = {{"of", count}, {"fingerprint", first.fingerprint}, {"matrix", first.identity}, {"shards", json::array()}};
+  for (const auto& [index, s] : by_index)
+    merge_record["shards"].push_back({{"shard", index}, {"dir", s->dir.string()}, {"batch_id", s->batch_id}});
+  esplab::writeFileAtomic((dir / batch::kMergeFile).string(), merge_record.dump(2) + "\n");
+
+  if (settings.print_tables) batch::printTables(records, out);
+  for (const std::string& e : plot_errors) err << "esplab compare: " << e << "\n";
+  out << summary.runs << " runs, " << summary.failed << " failed. " << note << "\n"
+      << "Report: " << (dir / "report.html").string() << "\n";
+  return summary;
+}
+
+}  // namespace game
