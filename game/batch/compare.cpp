@@ -575,6 +575,9 @@ CompareSummary runCompare(const CompareSettings& settings, TrackLibrary& library
   }
   fs::create_directories(dir / "runs");
   batch::removeStaleTemporaries(dir);
+  // A fresh unsharded batch in a former shard's folder: the old record would vouch for files
+  // that are no longer the shard's.
+  if (!shard.sharded() && settings.resume_dir.empty()) fs::remove(shard_file);
   // Names this batch in the lap book (batch_key); a resumed batch keeps the id it started with.
   const fs::path batch_id_file = dir / "batch-id";
   std::string batch_id;
