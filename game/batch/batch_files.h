@@ -20,6 +20,16 @@ inline constexpr const char* kShardFile = "shard.json";
 // The merged folder's record of where its runs came from (written last by mergeCompare).
 inline constexpr const char* kMergeFile = "merge.json";
 
+// A run's files in a compare folder, relative to it: the one list the runner writes by and the
+// merge copies by. The marker is written last (its presence tells --resume the run is whole).
+struct RunFiles {
+  std::filesystem::path marker;     // runs/<id>.json: the run's JSON with timing
+  std::filesystem::path telemetry;  // telemetry/<id>.csv
+  std::filesystem::path series;     // telemetry/<id>-runs/: a series run's other traces (FMVSS 126)
+  std::filesystem::path mat;        // mat/<id>.mat
+};
+RunFiles runFiles(const std::string& run_id);
+
 std::string readFile(const std::filesystem::path& p);
 std::string localDate();
 // "out/compare-<YYYY-MM-DD>" when `out_dir` is "", else out_dir.

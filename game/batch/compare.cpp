@@ -68,6 +68,12 @@ std::string gearName(int g) {
 
 namespace batch {
 
+RunFiles runFiles(const std::string& run_id) {
+  // writeSeriesTelemetry() puts the series beside the telemetry file: <stem>-runs/.
+  return {fs::path("runs") / (run_id + ".json"), fs::path("telemetry") / (run_id + ".csv"),
+          fs::path("telemetry") / (run_id + "-runs"), fs::path("mat") / (run_id + ".mat")};
+}
+
 std::string localDate() {
   const std::time_t now = std::time(nullptr);
   std::tm tm{};
@@ -600,12 +606,13 @@ CompareSummary runCompare(const CompareSettings& settings, TrackLibrary& library
   std::vector<size_t> todo;
   for (size_t i = 0; i < matrix.size(); ++i) {
     records[i].spec = matrix[i];
-    const fs::path marker = dir / "runs" / (matrix[i].id + ".json");
+    const batch::RunFiles files = batch::runFiles(matrix[i].id);
+    const fs::path marker = dir / files.marker;
     if (!settings.resume_dir.empty() && fs::exists(marker)) {
       try {
         const json j = json::parse(readFile(marker));
         std::vector<TelemetrySample> tel;
-        const fs::path csv = dir / "telemetry" / (matrix[i].id + ".csv");
+        const fs::path csv = dir / files.telemetry;
         // Without its telemetry a resumed run could not be plotted: run it again then.
         if (telemetry && !(fs::exists(csv) && parseTelemetryCsv(readFile(csv), tel))) throw std::runtime_error("");
         records[i].result = withoutTiming(j);
@@ -687,14 +694,15 @@ CompareSummary runCompare(const CompareSettings& settings, TrackLibrary& library
       rec.result["label"] = rec.spec.label;
       rec.telemetry = std::move(r.telemetry);
       std::string write_error;
+      const batch::RunFiles files = batch::runFiles(rec.spec.id);
       try {
         if (!threw) {
           if (telemetry && !rec.telemetry.empty()) {
-            const std::string csv = (dir / "telemetry" / (rec.spec.id + ".csv")).string();
+            const std::string csv = (dir / files.telemetry).string();
             esplab::writeFileAtomic(csv, telemetryCsv(rec.telemetry));
             writeSeriesTelemetry(csv, r);  // FMVSS 126: telemetry/<id>-runs/<run>.csv
             if (settings.mat_files)
-              writeTelemetryMat((dir / "mat" / (rec.spec.id + ".mat")).string(), rec.telemetry,
+              writeTelemetryMat((dir / files.mat).string(), rec.telemetry,
                                 rec.spec.id + " (" + rec.spec.label + ")");
           }
         }
@@ -711,7 +719,7 @@ CompareSummary runCompare(const CompareSettings& settings, TrackLibrary& library
           json full = rec.result;
           full["timing"] = rec.timing;
           // Written last: its presence tells --resume that every file of this run is complete.
-          esplab::writeFileAtomic((dir / "runs" / (rec.spec.id + ".json")).string(), full.dump(2) + "\n");
+          esplab::writeFileAtomic((dir / files.marker).string(), full.dump(2) + "\n");
         }
       } catch (const esplab::WriteError& e) {
         write_error = rec.spec.id + ": " + e.what();

@@ -97,7 +97,7 @@ ShardFolder readShard(const fs::path& dir) {
 
   if (!complete) {
     int done = 0;
-    for (const std::string& id : s.run_ids) done += fs::exists(dir / "runs" / (id + ".json"), ec) ? 1 : 0;
+    for (const std::string& id : s.run_ids) done += fs::exists(dir / batch::runFiles(id).marker, ec) ? 1 : 0;
     refuse(dir, "shard " + s.spec.text() + " is incomplete (" + std::to_string(done) + " of " +
                     std::to_string(s.run_ids.size()) + " runs done); finish it with: esplab compare --shard " +
                     s.spec.text() + " <its options> --resume " + dir.string());
@@ -234,7 +234,7 @@ CompareSummary mergeCompare(const MergeSettings& settings, TrackLibrary& library
       r.timing.erase("resumed");
     }
     // The telemetry as the shard wrote it: for the plots and the report's links.
-    const fs::path csv = s.dir / "telemetry" / (r.spec.id + ".csv");
+    const fs::path csv = s.dir / batch::runFiles(r.spec.id).telemetry;
     if (fs::exists(csv, ec) && !parseTelemetryCsv(batch::readFile(csv), r.telemetry))
       refuse(csv, "not a whole telemetry file; run the shard again with --shard " + s.spec.text() + " --resume " +
                       s.dir.string());
@@ -248,11 +248,10 @@ CompareSummary mergeCompare(const MergeSettings& settings, TrackLibrary& library
   batch::removeStaleTemporaries(dir);
   for (const RunRecord& r : records) {
     const fs::path& from = owner.at(r.spec.id)->dir;
-    for (const fs::path& rel : {fs::path("runs") / (r.spec.id + ".json"), fs::path("telemetry") / (r.spec.id + ".csv"),
-                               fs::path("mat") / (r.spec.id + ".mat")})
+    const batch::RunFiles files = batch::runFiles(r.spec.id);
+    for (const fs::path& rel : {files.marker, files.telemetry, files.mat})
       if (fs::is_regular_file(from / rel, ec)) copyAtomic(from / rel, dir / rel);
-    // FMVSS 126's other traces (telemetry/<id>-runs/<run>.csv).
-    const fs::path series = fs::path("telemetry") / (r.spec.id + "-runs");
+    const fs::path& series = files.series;
     if (fs::is_directory(from / series, ec))
       for (const auto& e : fs::directory_iterator(from / series))
         if (e.is_regular_file() && e.path().filename().string().find(".tmp.") == std::string::npos)

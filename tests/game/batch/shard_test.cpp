@@ -380,6 +380,36 @@ TEST(Shard, RefusedMergesNameTheFolderAndLeaveTheOutputAsItWas) {
   EXPECT_NE(refusal({s1, s2}, base / "third").find("the output folder is a shard folder"), std::string::npos);
 }
 
+// FMVSS 126 keeps every run of its series beside the main trace (telemetry/<id>-runs/); the
+// merge brings those along too.
+TEST(Shard, MergeCopiesASeriesRunsTraces) {
+  const fs::path base = freshDir("series");
+  auto series = [](const RunSettings& rs, TrackLibrary& lib) {
+    RunResult r = syntheticRun(rs, lib);
+    r.series_telemetry = {r.telemetry, r.telemetry};
+    r.series_labels = {"sis-1", "sine-dwell-1"};
+    return r;
+  };
+  TrackLibrary library;
+  std::ostringstream o, e;
+  auto settings = [&](const fs::path& out, int k) {
+    CompareSettings s = batchSettings(out, 1);
+    s.manoeuvres = {"fmvss126"};
+    if (k > 0) s.shard = {k, 2};
+    return s;
+  };
+  runCompare(settings(base / "whole", 0), library, series, o, e);
+  runCompare(settings(base / "s1", 1), library, series, o, e);
+  runCompare(settings(base / "s2", 2), library, series, o, e);
+  merge({base / "s1", base / "s2"}, base / "m", (base / "m.sqlite").string());
+  std::set<std::string> traces;
+  for (const std::string& f : filesUnder(base / "whole"))
+    if (f.find("-runs/") != std::string::npos) traces.insert(f);
+  ASSERT_EQ(traces.size(), 4u);  // 2 modes x 2 series runs
+  for (const std::string& f : traces) EXPECT_EQ(slurp(base / "m" / f), slurp(base / "whole" / f)) << f;
+  EXPECT_EQ(slurp(base / "m" / "results.json"), slurp(base / "whole" / "results.json"));
+}
+
 TEST(Shard, MoreShardsThanRunsLeavesSomeEmpty) {
   const fs::path base = freshDir("empty");
   std::vector<fs::path> shards;
