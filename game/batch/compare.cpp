@@ -562,12 +562,13 @@ CompareSummary runCompare(const CompareSettings& settings, TrackLibrary& library
     // A resumed shard must be the same slice of the same matrix: mixing would leave runs of
     // other options in the shard, and the merge could not tell.
     json found;
+    std::string was;  // "K/N" of the folder
     try {
       found = json::parse(readFile(shard_file));
-    } catch (const std::exception& e) {
-      throw std::invalid_argument(shard_file.string() + ": not JSON (" + e.what() + ")");
+      was = std::to_string(found.at("shard").get<int>()) + "/" + std::to_string(found.at("of").get<int>());
+    } catch (const json::exception& e) {
+      throw std::invalid_argument(shard_file.string() + ": not a shard record (" + e.what() + ")");
     }
-    const std::string was = std::to_string(found.value("shard", 0)) + "/" + std::to_string(found.value("of", 0));
     if (!shard.sharded())
       throw std::invalid_argument(settings.resume_dir + ": this folder is shard " + was +
                                   "; resume it with --shard " + was + " and its options");

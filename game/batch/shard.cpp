@@ -5,9 +5,10 @@
 // ×5 for a limit search, × laps), each to the shard with the least expected work so far; ties
 // go to the lower shard number, and runs of equal cost keep matrix order. It is a function of
 // the matrix alone: N machines that never talk to each other make the same deal, and the jobs
-// each one runs with change nothing. (Run index mod N, the simplest deal, would put every
-// lane-change and slalom limit search on the same shard of two, since each follows its base
-// run in the matrix; those searches are two thirds of the matrix's work.)
+// each one runs with change nothing. Run index mod N, the simplest deal, puts every lane-change
+// and slalom limit search on the same shard of two (each follows its base run in the matrix):
+// on the default 49 runs it deals 230.9 and 74.4 units of expected work to two shards, and
+// 129.9 / 30.2 / 101.0 / 44.2 to four; this deal 152.6 / 152.7 and 76.2-76.4.
 #include <algorithm>
 #include <charconv>
 #include <cstdio>
