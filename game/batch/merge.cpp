@@ -195,7 +195,13 @@ CompareSummary mergeCompare(const MergeSettings& settings, TrackLibrary& library
 
   // The matrix the shards were cut from, rebuilt here: its specs name tracks and modes for the
   // plots and tables. A different esplab could build another one from the same options.
-  const std::vector<RunSpec> matrix = buildMatrix(batch::settingsFromIdentity(first.identity));
+  CompareSettings matrix_settings;
+  try {
+    matrix_settings = batch::settingsFromIdentity(first.identity);
+  } catch (const json::exception& e) {
+    refuse(first.dir / batch::kShardFile, std::string("key 'matrix.options': ") + e.what());
+  }
+  const std::vector<RunSpec> matrix = buildMatrix(matrix_settings);
   std::vector<std::string> matrix_ids;
   for (const RunSpec& r : matrix) matrix_ids.push_back(r.id);
   if (json(matrix_ids) != first.identity.at("runs"))
@@ -236,8 +242,8 @@ CompareSummary mergeCompare(const MergeSettings& settings, TrackLibrary& library
     // The telemetry as the shard wrote it: for the plots and the report's links.
     const fs::path csv = s.dir / batch::runFiles(r.spec.id).telemetry;
     if (fs::exists(csv, ec) && !parseTelemetryCsv(batch::readFile(csv), r.telemetry))
-      refuse(csv, "not a whole telemetry file; run the shard again with --shard " + s.spec.text() + " --resume " +
-                      s.dir.string());
+      refuse(csv, "not a whole telemetry file; run it again with: esplab compare --shard " + s.spec.text() +
+                      " <its options> --resume " + s.dir.string());
   }
 
   // ---- write: the runs' files, the lap book, the plots, the folder's files, merge.json ----
