@@ -188,7 +188,8 @@ CompareSummary mergeCompare(const MergeSettings& settings, TrackLibrary& library
   for (int k = 1; k <= count; ++k)
     if (!by_index.count(k)) {
       std::string given;
-      for (const auto& [index, s] : by_index) given += (given.empty() ? "" : ", ") + s->spec.text() + " " + s->dir.string();
+      for (const auto& [index, s] : by_index)
+        given += (given.empty() ? "" : ", ") + s->spec.text() + " " + s->dir.string();
       throw std::invalid_argument("--merge: shard " + std::to_string(k) + "/" + std::to_string(count) +
                                   " is missing (given: " + given + ")");
     }
@@ -226,7 +227,8 @@ CompareSummary mergeCompare(const MergeSettings& settings, TrackLibrary& library
     if (sameFolder(s.dir, dir)) refuse(dir, "the output folder is one of the shards; merge into another folder");
   std::error_code ec;
   if (fs::exists(dir / batch::kShardFile, ec))
-    refuse(dir, std::string("the output folder is a shard folder (") + batch::kShardFile + "); merge into another folder");
+    refuse(dir, std::string("the output folder is a shard folder (") + batch::kShardFile +
+                    "); merge into another folder");
 
   std::vector<RunRecord> records(matrix.size());
   for (size_t i = 0; i < matrix.size(); ++i) {
@@ -315,7 +317,10 @@ CompareSummary mergeCompare(const MergeSettings& settings, TrackLibrary& library
                    {"plot_wall_s", plot_wall_s}, {"plots", plots.size()}, {"merge_wall_s", summary.wall_s},
                    {"shards", count}}}};
   batch::writeFolderFiles(dir, records, plots, summary, timing, note);
-  json merge_record = {{"of", count}, {"fingerprint", first.fingerprint}, {"matrix", first.identity}, {"shards", json::array()}};
+  json merge_record = {{"of", count},
+                       {"fingerprint", first.fingerprint},
+                       {"matrix", first.identity},
+                       {"shards", json::array()}};
   for (const auto& [index, s] : by_index)
     merge_record["shards"].push_back({{"shard", index}, {"dir", s->dir.string()}, {"batch_id", s->batch_id}});
   esplab::writeFileAtomic((dir / batch::kMergeFile).string(), merge_record.dump(2) + "\n");

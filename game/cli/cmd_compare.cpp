@@ -66,7 +66,10 @@ void addCompareCommand(CLI::App& app, int& exit_code) {
                   "path-driver factors (default: 0.95,1.08 for race; the manoeuvre's own elsewhere)")
       ->delimiter(',')
       ->check(CLI::Range(0.3, 2.0));
-  cmd->add_option("--jobs,-j", s->jobs, "worker threads (default: the cores this process may run on: its affinity mask, as Slurm or taskset set it)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--jobs,-j", s->jobs,
+                  "worker threads (default: the cores this process may run on: its affinity mask, as "
+                  "Slurm or taskset set it)")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--out", s->out_dir, "output folder (default: out/compare-<YYYY-MM-DD>)");
   CLI::Option* resume_opt = cmd->add_option("--resume", s->resume_dir, "finish the batch in this output folder, skipping runs already done");
   cmd->add_option("--db", s->db_path, "lap book (default: $XDG_DATA_HOME/esplab/laps.sqlite)");
