@@ -86,6 +86,27 @@ TEST(ShardCli, TwoShardsMergedEqualTheUnshardedResultsByteForByte) {
     EXPECT_TRUE(fs::exists(m1 / f)) << f;
 }
 
+// A shard killed (SIGKILL, as a preempted cluster task is) and resumed with its slice merges to
+// the same results.json as an unsharded batch.
+TEST(ShardCli, KilledShardResumesAndMergesToTheSameResults) {
+  const Shards& s = shards();
+  const fs::path base = cli_test::tempDir("shard_killed");
+  const fs::path cut = base / "s1";
+  const std::string shard1 = kMatrix + " --shard 1/2 --jobs 1 --no-lap-book ";
+  const Outcome killed = cli_test::shell("timeout -s KILL 0.6 " + cli_test::binary() + " " + shard1 + "--out " +
+                                         cut.string());
+  const bool started = fs::exists(cut);
+  const Outcome resumed = esplab(shard1 + (started ? "--resume " : "--out ") + cut.string());
+  ASSERT_EQ(resumed.code, 0) << resumed.output;
+  const Outcome merged = esplab("compare -q --no-lap-book --merge " + cut.string() + " " + s.s2.string() +
+                                " --out " + (base / "m").string());
+  ASSERT_EQ(merged.code, 0) << merged.output;
+  const Outcome whole = esplab(kMatrix + " --jobs 2 --no-lap-book --out " + (base / "whole").string());
+  ASSERT_EQ(whole.code, 0) << whole.output;
+  EXPECT_EQ(slurp(base / "m" / "results.json"), slurp(base / "whole" / "results.json"));
+  EXPECT_EQ(killed.code, 137) << "the shard finished before the kill: the test proved little";
+}
+
 TEST(ShardCli, MalformedShardExitsTwoWithOneLine) {
   const fs::path out = cli_test::tempDir("shard_bad_value");
   for (const std::string v : {"3/2", "0/2", "2/0", "x/2", "2", "1/2/3", "-1/2", "1/"}) {
