@@ -1,13 +1,21 @@
-// Renderer speed on llvmpipe (or whatever EGL gives): scene build time for the race track and
-// frames per second of the capture path (draw + HUD + glReadPixels) with the chase camera.
+// Renderer speed on llvmpipe (or whatever EGL gives): scene build time for the race track,
+// frames per second of the capture path (draw + HUD + glReadPixels) with the chase camera, the
+// same with the physics between frames (`esplab capture`'s own loop), and a per-part breakdown.
 // Targets from issue 11: >= 30 fps at 1280x720, >= 60 fps at 640x360.
+//
+//   build/benchmarks/render_bench --benchmark_filter='Capture|Parts'
+//
+// The machine is shared: compare figures within one run (ratios), with `uptime` beside them.
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
 
 #include <algorithm>
 #include <cmath>
 
+#include "game/capture/capture.h"
+#include "game/manoeuvres/track_library.h"
 #include "render/egl_context.h"
+#include "render/frame_profile.h"
 #include "render/hud.h"
 #include "render/renderer.h"
 #include "render/scene.h"
@@ -108,6 +116,102 @@ BENCHMARK(BM_Frame_ClearAndReadback)
     ->Args({1280, 720, 4})
     ->Args({1280, 720, 0})
     ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// The same frames with every part of a frame timed alone (glFinish between parts, so the sum is
+// more than BM_Frame's frame): CPU ms per frame of each part, all threads, as counters, and a
+// table with wall time, draw calls and triangles on stdout.
+void BM_FrameParts_Race_Chase(benchmark::State& state) {
+  const int w = int(state.range(0)), h = int(state.range(1));
+  render::HeadlessContext ctx({w, h, int(state.range(2))});
+  const tracks::Track& track = raceTrack();
+  render::Scene scene(track);
+  render::Renderer renderer(scene);
+  render::Hud hud;
+  render::StripChartHistory chart;
+  render::FrameProfiler prof;
+  renderer.setProfiler(&prof);
+  hud.setProfiler(&prof);
+  const auto& line = track.centreLine();
+  size_t i = 0;
+  render::CameraSettings cs;
+  for (auto _ : state) {
+    const tracks::LinePoint& p = line[(i * 2) % line.size()];
+    render::FrameSnapshot s;
+    s.time_s = double(i) / 30;
+    s.x_m = p.x_m;
+    s.y_m = p.y_m;
+    s.z_m = p.z_m + 0.48;
+    s.yaw_rad = p.heading_rad;
+    s.speed_mps = 30;
+    s.engine_rpm = 5000;
+    chart.push(s.time_s, 0.2 * std::sin(s.time_s), 0.25 * std::sin(s.time_s), 0.01);
+    ctx.bindFramebuffer();
+    renderer.draw(s, render::makeCamera(cs, s, scene), w, h);
+    hud.draw(s, w, h, &chart);
+    prof.begin();
+    ctx.resolve();
+    prof.mark("msaa resolve");
+    benchmark::DoNotOptimize(ctx.readPixels().rgba.data());
+    prof.mark("readback");
+    prof.endFrame();
+    ++i;
+  }
+  const double n = double(std::max<long long>(1, prof.frames()));
+  double total = 0;
+  for (const render::FramePartCost& c : prof.parts()) total += c.cpu_ms;
+  std::printf("\n%dx%d MSAA %d, %lld frames: per frame\n%-14s %9s %9s %6s %7s %9s\n", w, h,
+              ctx.samples(), prof.frames(), "part", "cpu ms", "wall ms", "cpu %", "calls",
+              "triangles");
+  for (const render::FramePartCost& c : prof.parts()) {
+    std::printf("%-14s %9.2f %9.2f %6.1f %7.1f %9.0f\n", c.name.c_str(), c.cpu_ms / n,
+                c.wall_ms / n, 100 * c.cpu_ms / std::max(1e-9, total), double(c.draw_calls) / n,
+                double(c.triangles) / n);
+    std::string key = c.name;
+    std::replace(key.begin(), key.end(), ' ', '_');
+    state.counters[key + "_ms"] = c.cpu_ms / n;
+  }
+  std::printf("%-14s %9.2f\n", "sum", total / n);
+  state.counters["sum_cpu_ms"] = total / n;
+  state.SetLabel(ctx.description());
+}
+BENCHMARK(BM_FrameParts_Race_Chase)
+    ->Args({1280, 720, 4})
+    ->Args({1280, 720, 0})
+    ->Args({640, 360, 4})
+    ->Args({640, 360, 0})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// `esplab capture -m race --mode race --from 10s --to 15s --camera chase --size WxH --msaa N`
+// with no output files: frames per wall second with the physics between frames, the issue's
+// figure (render_fps).
+void BM_Capture_Race_Chase(benchmark::State& state) {
+  game::RunSettings rs;
+  rs.manoeuvre = "race";
+  rs.mode = "race";
+  rs.telemetry_hz = 0;
+  game::CaptureRunSettings cs;
+  cs.render.frame = {int(state.range(0)), int(state.range(1)), int(state.range(2))};
+  cs.from_s = 10;
+  cs.to_s = 15;
+  double fps = 0, frames = 0;
+  const double cpu0 = processCpu_s();
+  for (auto _ : state) {
+    game::TrackLibrary library;
+    const game::CaptureOutcome out = game::captureRun(rs, library, cs);
+    fps += out.render_fps;
+    frames += out.frames_written;
+  }
+  const double runs = double(std::max<int64_t>(1, state.iterations()));
+  state.counters["fps"] = fps / runs;
+  state.counters["cpu_ms_per_frame"] = 1e3 * (processCpu_s() - cpu0) / std::max(1.0, frames);
+}
+BENCHMARK(BM_Capture_Race_Chase)
+    ->Args({1280, 720, 4})
+    ->Args({640, 360, 4})
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
     ->UseRealTime();
 
 }  // namespace

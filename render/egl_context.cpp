@@ -198,15 +198,21 @@ void HeadlessContext::makeCurrent() {
 void HeadlessContext::bindFramebuffer() {
   glBindFramebuffer(GL_FRAMEBUFFER, samples_ > 0 ? msaa_fbo_ : resolve_fbo_);
   glViewport(0, 0, width_, height_);
+  resolved_ = false;
 }
 
-Image HeadlessContext::readPixels() {
-  if (samples_ > 0) {
+void HeadlessContext::resolve() {
+  if (samples_ > 0 && !resolved_) {
     glBindFramebuffer(GL_READ_FRAMEBUFFER, msaa_fbo_);
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, resolve_fbo_);
     glBlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT,
                       GL_NEAREST);
   }
+  resolved_ = true;
+}
+
+Image HeadlessContext::readPixels() {
+  resolve();
   glBindFramebuffer(GL_READ_FRAMEBUFFER, resolve_fbo_);
   Image img;
   img.width = width_;

@@ -64,6 +64,9 @@ class HeadlessContext : public GlContext {
   void makeCurrent() override;
   void bindFramebuffer() override;
   Image readPixels() override;
+  // Resolves the multisampled frame into the single-sampled one readPixels() reads (readPixels
+  // does it too; once per frame either way). Public so a benchmark can time it alone.
+  void resolve();
   int width() const override { return width_; }
   int height() const override { return height_; }
   std::string description() const override { return description_; }
@@ -75,6 +78,7 @@ class HeadlessContext : public GlContext {
   int width_ = 0, height_ = 0, samples_ = 0;
   unsigned msaa_fbo_ = 0, msaa_colour_ = 0, msaa_depth_ = 0;
   unsigned resolve_fbo_ = 0, resolve_colour_ = 0;
+  bool resolved_ = false;  // the frame since bindFramebuffer() is resolved
   std::string description_;
 };
 

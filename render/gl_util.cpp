@@ -10,6 +10,8 @@
 namespace render::gl {
 
 namespace {
+FrameProfiler* g_profiler = nullptr;
+
 GLuint compile(const char* name, GLenum type, const char* src) {
   const GLuint s = glCreateShader(type);
   glShaderSource(s, 1, &src, nullptr);
@@ -108,8 +110,12 @@ void update(GpuMesh& g, const Mesh& mesh) {
   g.count = GLsizei(mesh.indices.size());
 }
 
+void countInto(FrameProfiler* profiler) { g_profiler = profiler; }
+FrameProfiler* counting() { return g_profiler; }
+
 void draw(const GpuMesh& g) {
   if (g.count == 0) return;
+  if (g_profiler) g_profiler->countDraw(g.count / 3);
   glBindVertexArray(g.vao);
   glDrawElements(GL_TRIANGLES, g.count, GL_UNSIGNED_INT, nullptr);
   glBindVertexArray(0);
@@ -169,6 +175,7 @@ size_t drawVisible(const GpuMesh& g, const std::vector<MeshChunk>& chunks,
     }
     glDrawElements(GL_TRIANGLES, GLsizei(count), GL_UNSIGNED_INT,
                    reinterpret_cast<const void*>(size_t(first) * sizeof(uint32_t)));
+    if (g_profiler) g_profiler->countDraw(count / 3);
     drawn += count / 3;
   }
   glBindVertexArray(0);

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "render/frame_profile.h"
 #include "render/mesh.h"
 
 namespace render::gl {
@@ -33,6 +34,11 @@ size_t drawVisible(const GpuMesh& gpu, const std::vector<MeshChunk>& chunks,
                    const std::array<float, 16>& viewproj, const std::array<float, 3>& eye = {},
                    float lod_distance_m = 0);
 void release(GpuMesh& gpu);
+
+// Draw calls made through draw() and drawVisible() are counted into `profiler` (null: none), for
+// the benchmarks' per-part breakdown.
+void countInto(FrameProfiler* profiler);
+FrameProfiler* counting();
 
 // Throws RenderError naming `where` if GL has recorded an error.
 void check(const char* where);

@@ -94,6 +94,7 @@ struct Hud::Impl {
   float white_u = 0, white_v = 0;
   std::array<FontAtlas, kFontCount> fonts{};
   std::vector<HudVertex> verts;
+  FrameProfiler* profiler = nullptr;
 
   void buildAtlas(int height);
   void flush(int width, int height);  // draws verts in one blended call
@@ -281,6 +282,10 @@ std::string Hud::formatLapTime(double t) {
 
 void Hud::Impl::flush(int width, int height) {
   Impl& m = *this;
+  if (m.profiler) {
+    m.profiler->mark("hud layout");
+    m.profiler->countDraw(static_cast<long long>(m.verts.size() / 3));
+  }
   glViewport(0, 0, width, height);
   glDisable(GL_DEPTH_TEST);
   glDepthMask(GL_FALSE);
@@ -300,11 +305,15 @@ void Hud::Impl::flush(int width, int height) {
   glBindVertexArray(0);
   glDisable(GL_BLEND);
   glDepthMask(GL_TRUE);
+  if (m.profiler) m.profiler->mark("hud draw");
   gl::check("Hud::flush");
 }
 
+void Hud::setProfiler(FrameProfiler* profiler) { impl_->profiler = profiler; }
+
 void Hud::draw(const FrameSnapshot& s, int width, int height, const StripChartHistory* chart) {
   Impl& m = *impl_;
+  if (m.profiler) m.profiler->begin();
   if (m.atlas_for_height != height) m.buildAtlas(height);
   m.verts.clear();
   auto P = [height](double v) { return float(v * height / 720.0); };
@@ -425,6 +434,7 @@ void Hud::drawNotes(const std::vector<std::string>& lines, const std::vector<boo
                     int x, int y, int width, int height) {
   Impl& m = *impl_;
   if (lines.empty()) return;
+  if (m.profiler) m.profiler->begin();
   if (m.atlas_for_height != height) m.buildAtlas(height);
   m.verts.clear();
   const float pad = float(height) * 10.0f / 720.0f;

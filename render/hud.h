@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "render/frame_profile.h"
 #include "render/snapshot.h"
 
 namespace render {
@@ -51,6 +52,10 @@ class Hud {
   // line starts a second, aligned column (key, then what it does).
   void drawNotes(const std::vector<std::string>& lines, const std::vector<bool>& highlight, int x,
                  int y, int width, int height);
+
+  // Benchmarks only: each draw() and drawNotes() books its text layout ("hud layout") and its
+  // drawing ("hud draw") into `profiler` (see render/frame_profile.h). Null: off.
+  void setProfiler(FrameProfiler* profiler);
 
   // Where the panels are for a frame size (tests look there).
   static PixelRect speedBox(int width, int height);

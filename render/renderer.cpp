@@ -223,12 +223,18 @@ void Renderer::draw(const FrameSnapshot& snap, const Camera& camera, int width, 
                     const TyreMarks* marks) {
   Gpu& g = *gpu_;
   const RendererSettings& st = settings_;
+  auto mark = [this](const char* part) {
+    if (profiler_) profiler_->mark(part);
+  };
+  if (profiler_) profiler_->begin();
+  gl::countInto(profiler_);
   glViewport(0, 0, width, height);
   glDisable(GL_CULL_FACE);
   glDisable(GL_BLEND);
   glDepthMask(GL_TRUE);
   glClearColor(st.horizon.r, st.horizon.g, st.horizon.b, 1);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  mark("clear");
 
   const std::array<float, 16> vp = viewProjection(camera, double(width) / height);
   const Eigen::Map<const M4> vp_m(vp.data());
@@ -285,6 +291,7 @@ void Renderer::draw(const FrameSnapshot& snap, const Camera& camera, int width, 
       gl::draw(g.marker);
     }
   }
+  mark("car");
   // Cones where the snapshot has them; standing at the track's positions if it has none. All
   // in one draw call: the poses are applied on the CPU (a few thousand vertices), because
   // llvmpipe charges each draw call heavily with MSAA.
@@ -317,6 +324,7 @@ void Renderer::draw(const FrameSnapshot& snap, const Camera& camera, int width, 
       gl::draw(g.cones);
     }
   }
+  mark("cones");
 
   // Road, kerbs and lines lie a few centimetres above the terrain; the offset keeps them in
   // front where depth precision runs out in the distance.
@@ -328,10 +336,12 @@ void Renderer::draw(const FrameSnapshot& snap, const Camera& camera, int width, 
   // fragments before they are shaded; llvmpipe's cost is mostly per fragment.
   triangles_ = gl::drawVisible(g.overlay, scene_.overlay().chunks, vp);
   glDisable(GL_POLYGON_OFFSET_FILL);
+  mark("road");
   g.model(M4::Identity());
   g.material(white, 1, none, 0, 0);
   triangles_ += gl::drawVisible(g.terrain, scene_.terrain().chunks, vp, eye,
                                 float(st.terrain_lod_distance_m));
+  mark("terrain");
 
   // Blended decals: tyre marks and the car's shadow, without depth writes.
   glEnable(GL_BLEND);
@@ -354,6 +364,7 @@ void Renderer::draw(const FrameSnapshot& snap, const Camera& camera, int width, 
   glDepthMask(GL_TRUE);
   glDisable(GL_BLEND);
   glDisable(GL_POLYGON_OFFSET_FILL);
+  mark("decals");
 
   // Sky last, at the far plane behind everything: only the pixels nothing covered shade it.
   glEnable(GL_DEPTH_TEST);
@@ -368,6 +379,8 @@ void Renderer::draw(const FrameSnapshot& snap, const Camera& camera, int width, 
   gl::draw(g.fullscreen);
   glDepthMask(GL_TRUE);
   glBindVertexArray(0);
+  mark("sky");
+  gl::countInto(nullptr);
   gl::check("Renderer::draw");
 }
 

@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "render/camera.h"
+#include "render/frame_profile.h"
 #include "render/scene.h"
 #include "render/snapshot.h"
 #include "render/tyre_marks.h"
@@ -56,6 +57,9 @@ class Renderer {
   const RendererSettings& settings() const { return settings_; }
   // Terrain and road triangles the last draw() sent after culling and LOD (for benchmarks).
   size_t lastTriangles() const { return triangles_; }
+  // Benchmarks only: books each part of draw() (clear, car, cones, road, terrain, decals, sky)
+  // into `profiler`, with a glFinish after each (see render/frame_profile.h). Null: off.
+  void setProfiler(FrameProfiler* profiler) { profiler_ = profiler; }
 
  private:
   struct Gpu;
@@ -63,6 +67,7 @@ class Renderer {
   RendererSettings settings_;
   std::unique_ptr<Gpu> gpu_;
   size_t triangles_ = 0;
+  FrameProfiler* profiler_ = nullptr;
 };
 
 }  // namespace render
