@@ -121,9 +121,9 @@ void draw(const GpuMesh& g) {
   glBindVertexArray(0);
 }
 
-size_t drawVisible(const GpuMesh& g, const std::vector<MeshChunk>& chunks,
-                   const std::array<float, 16>& m, const std::array<float, 3>& eye,
-                   float lod_distance_m) {
+size_t drawVisible(GpuMesh& g, const Mesh& mesh, const std::array<float, 16>& m,
+                   const std::array<float, 3>& eye, float lod_distance_m) {
+  const std::vector<MeshChunk>& chunks = mesh.chunks;
   if (chunks.empty()) {
     draw(g);
     return size_t(g.count) / 3;
@@ -144,8 +144,10 @@ size_t drawVisible(const GpuMesh& g, const std::vector<MeshChunk>& chunks,
     planes[4][i] = r3[i] + r2[i];
     planes[5][i] = r3[i] - r2[i];
   }
+  // Visible index ranges (first, count), adjacent ones merged.
+  static thread_local std::vector<std::array<uint32_t, 2>> ranges;
+  ranges.clear();
   size_t drawn = 0;
-  glBindVertexArray(g.vao);
   for (const MeshChunk& c : chunks) {
     bool inside = true;
     for (const auto& p : planes) {
@@ -167,22 +169,50 @@ size_t drawVisible(const GpuMesh& g, const std::vector<MeshChunk>& chunks,
         const float e = std::max({c.min[k] - eye[k], 0.0f, eye[k] - c.max[k]});
         d2 += e * e;
       }
-      const size_t level = std::min(c.lods.size(), size_t(std::sqrt(d2) / lod_distance_m));
+      size_t level = 0;
+      for (float reach = lod_distance_m; level < c.lods.size() && d2 >= reach * reach; reach *= 2)
+        ++level;
       if (level > 0) {
         first = c.lods[level - 1][0];
         count = c.lods[level - 1][1];
       }
     }
-    glDrawElements(GL_TRIANGLES, GLsizei(count), GL_UNSIGNED_INT,
-                   reinterpret_cast<const void*>(size_t(first) * sizeof(uint32_t)));
-    if (g_profiler) g_profiler->countDraw(count / 3);
+    if (!ranges.empty() && ranges.back()[0] + ranges.back()[1] == first)
+      ranges.back()[1] += count;
+    else
+      ranges.push_back({first, count});
     drawn += count / 3;
   }
+  if (ranges.empty()) return 0;
+  glBindVertexArray(g.vao);
+  if (ranges.size() == 1) {
+    glDrawElements(GL_TRIANGLES, GLsizei(ranges[0][1]), GL_UNSIGNED_INT,
+                   reinterpret_cast<const void*>(size_t(ranges[0][0]) * sizeof(uint32_t)));
+  } else {
+    static thread_local std::vector<uint32_t> gathered;
+    gathered.clear();
+    for (const auto& r : ranges)
+      gathered.insert(gathered.end(), mesh.indices.begin() + r[0],
+                      mesh.indices.begin() + r[0] + r[1]);
+    if (g.scratch_ibo == 0) glGenBuffers(1, &g.scratch_ibo);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.scratch_ibo);  // into the VAO, until restored below
+    const size_t bytes = gathered.size() * sizeof(uint32_t);
+    if (bytes > g.scratch_capacity) {
+      g.scratch_capacity = bytes * 2;
+      glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(g.scratch_capacity), nullptr,
+                   GL_STREAM_DRAW);
+    }
+    glBufferSubData(GL_ELEMENT_ARRAY_BUFFER, 0, GLsizeiptr(bytes), gathered.data());
+    glDrawElements(GL_TRIANGLES, GLsizei(gathered.size()), GL_UNSIGNED_INT, nullptr);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.ibo);
+  }
+  if (g_profiler) g_profiler->countDraw(static_cast<long long>(drawn));
   glBindVertexArray(0);
   return drawn;
 }
 
 void release(GpuMesh& g) {
+  if (g.scratch_ibo) glDeleteBuffers(1, &g.scratch_ibo);
   glDeleteVertexArrays(1, &g.vao);
   glDeleteBuffers(1, &g.vbo);
   glDeleteBuffers(1, &g.ibo);

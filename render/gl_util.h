@@ -21,18 +21,21 @@ struct GpuMesh {
   GLsizei count = 0;    // indices
   size_t capacity = 0;  // bytes allocated in vbo (dynamic meshes grow it)
   size_t index_capacity = 0;
+  GLuint scratch_ibo = 0;       // drawVisible's gathered indices, made on first use
+  size_t scratch_capacity = 0;  // bytes allocated in scratch_ibo
 };
 
 GpuMesh upload(const Mesh& mesh, GLenum usage = GL_STATIC_DRAW);
 // Replaces the contents (growing the buffers if needed), for meshes that change per frame.
 void update(GpuMesh& gpu, const Mesh& mesh);
 void draw(const GpuMesh& gpu);
-// Draws only the chunks whose boxes touch the view frustum of `viewproj` (column-major);
-// returns the triangles drawn. Without chunks: the whole mesh.
-// Chunks with coarser versions use version k beyond k * lod_distance_m from `eye`.
-size_t drawVisible(const GpuMesh& gpu, const std::vector<MeshChunk>& chunks,
-                   const std::array<float, 16>& viewproj, const std::array<float, 3>& eye = {},
-                   float lod_distance_m = 0);
+// Draws only the chunks of `mesh` (uploaded as `gpu`) whose boxes touch the view frustum of
+// `viewproj` (column-major); returns the triangles drawn. Without chunks: the whole mesh.
+// A chunk with coarser versions uses version k from 2^(k-1) * lod_distance_m from `eye` on, so a
+// cell keeps about the same size on screen. The visible ranges go out in one draw call (gathered
+// into a scratch index buffer when they are not contiguous): llvmpipe charges every call.
+size_t drawVisible(GpuMesh& gpu, const Mesh& mesh, const std::array<float, 16>& viewproj,
+                   const std::array<float, 3>& eye = {}, float lod_distance_m = 0);
 void release(GpuMesh& gpu);
 
 // Draw calls made through draw() and drawVisible() are counted into `profiler` (null: none), for

@@ -67,6 +67,56 @@ void main() {
 }
 )";
 
+// The same light and haze per vertex (Gouraud), for the terrain and the road: their normals are
+// smooth and their cells a few metres, so the fragment shader only writes the interpolated
+// colour. llvmpipe shades every covered pixel on the CPU, and those two cover most of a frame.
+const char* kVertexLitVs = R"(#version 300 es
+layout(location = 0) in vec3 a_pos;
+layout(location = 1) in vec3 a_normal;
+layout(location = 2) in vec4 a_colour;
+uniform mat4 u_model;
+uniform mat4 u_viewproj;
+uniform mat3 u_normal_mat;
+uniform vec3 u_sun_dir;
+uniform vec3 u_sun;
+uniform vec3 u_sky_ambient;
+uniform vec3 u_ground_ambient;
+uniform vec3 u_eye;
+uniform vec3 u_fog_colour;
+uniform float u_fog_density;
+uniform vec4 u_tint;
+uniform vec3 u_emissive;
+uniform float u_unlit;
+uniform float u_specular;
+out vec4 v_colour;
+void main() {
+  vec4 w = u_model * vec4(a_pos, 1.0);
+  vec3 n = normalize(u_normal_mat * a_normal);
+  vec3 albedo = a_colour.rgb * u_tint.rgb;
+  float diff = max(dot(n, u_sun_dir), 0.0);
+  vec3 amb = mix(u_ground_ambient, u_sky_ambient, 0.5 + 0.5 * n.z);
+  vec3 to_eye = normalize(u_eye - w.xyz);
+  vec3 h = normalize(to_eye + u_sun_dir);
+  vec3 lit = albedo * (amb + u_sun * diff);
+  if (u_specular > 0.0) {
+    float spec = diff > 0.0 ? u_specular * pow(max(dot(n, h), 0.0), 48.0) : 0.0;
+    float rim = u_specular * 0.35 * pow(1.0 - max(dot(n, to_eye), 0.0), 3.0);
+    lit += spec * u_sun + rim * u_sky_ambient;
+  }
+  vec3 c = mix(lit, albedo, u_unlit) + u_emissive;
+  float fog = 1.0 - exp(-u_fog_density * length(u_eye - w.xyz));
+  v_colour = vec4(mix(c, u_fog_colour, clamp(fog, 0.0, 1.0)), a_colour.a * u_tint.a);
+  gl_Position = u_viewproj * w;
+}
+)";
+
+const char* kVertexLitFs = R"(#version 300 es
+precision mediump float;
+in vec4 v_colour;
+out vec4 frag;
+void main() { frag = v_colour; }
+)";
+
 const char* kSkyVs = R"(#version 300 es
 layout(location = 0) in vec3 a_pos;
 uniform mat4 u_inv_viewproj;
@@ -127,64 +177,86 @@ M4 scale(double x, double y, double z) {
 
 }  // namespace
 
-struct Renderer::Gpu {
-  GLuint lit = 0, sky = 0;
+namespace {
+// A lit program (per pixel or per vertex) and its uniforms; both take the same ones.
+struct LitProgram {
+  GLuint id = 0;
   GLint u_model = -1, u_viewproj = -1, u_normal_mat = -1, u_sun_dir = -1, u_sun = -1,
         u_sky_ambient = -1, u_ground_ambient = -1, u_eye = -1, u_fog_colour = -1,
         u_fog_density = -1, u_tint = -1, u_emissive = -1, u_unlit = -1, u_specular = -1;
+
+  void link(const char* name, const char* vs, const char* fs) {
+    id = gl::program(name, vs, fs);
+    auto loc = [this](const char* n) { return glGetUniformLocation(id, n); };
+    u_model = loc("u_model");
+    u_viewproj = loc("u_viewproj");
+    u_normal_mat = loc("u_normal_mat");
+    u_sun_dir = loc("u_sun_dir");
+    u_sun = loc("u_sun");
+    u_sky_ambient = loc("u_sky_ambient");
+    u_ground_ambient = loc("u_ground_ambient");
+    u_eye = loc("u_eye");
+    u_fog_colour = loc("u_fog_colour");
+    u_fog_density = loc("u_fog_density");
+    u_tint = loc("u_tint");
+    u_emissive = loc("u_emissive");
+    u_unlit = loc("u_unlit");
+    u_specular = loc("u_specular");
+  }
+};
+}  // namespace
+
+struct Renderer::Gpu {
+  LitProgram per_pixel, per_vertex;
+  const LitProgram* cur = &per_pixel;  // the program model() and material() set
+  GLuint sky = 0;
   GLint s_inv = -1, s_zenith = -1, s_horizon = -1, s_ground = -1, s_sun_dir = -1;
   gl::GpuMesh terrain, overlay, cones, body, lights, wheel, marker, shadow, marks, fullscreen;
   Mesh cone_batch;  // this frame's cones in world coordinates
   uint64_t marks_version = ~uint64_t(0);
   const TyreMarks* marks_source = nullptr;
 
-  void model(const M4& m) const {
-    glUniformMatrix4fv(u_model, 1, GL_FALSE, m.data());
-    const M3 n = m.block<3, 3>(0, 0).inverse().transpose();
-    glUniformMatrix3fv(u_normal_mat, 1, GL_FALSE, n.data());
+  void use(const LitProgram& p) {
+    cur = &p;
+    glUseProgram(p.id);
   }
-  // The lit program's per-frame uniforms for a camera and aspect ratio.
-  void frame(const RendererSettings& st, const Camera& camera, const std::array<float, 16>& vp) const {
+  void model(const M4& m) const {
+    glUniformMatrix4fv(cur->u_model, 1, GL_FALSE, m.data());
+    const M3 n = m.block<3, 3>(0, 0).inverse().transpose();
+    glUniformMatrix3fv(cur->u_normal_mat, 1, GL_FALSE, n.data());
+  }
+  // Both lit programs' per-frame uniforms for a camera and aspect ratio; leaves per_pixel in use.
+  void frame(const RendererSettings& st, const Camera& camera, const std::array<float, 16>& vp) {
     Eigen::Vector3f sun(float(st.sun_dir[0]), float(st.sun_dir[1]), float(st.sun_dir[2]));
     sun.normalize();
-    glUseProgram(lit);
-    glUniformMatrix4fv(u_viewproj, 1, GL_FALSE, vp.data());
-    glUniform3f(u_sun_dir, sun.x(), sun.y(), sun.z());
-    glUniform3f(u_sun, st.sun.r, st.sun.g, st.sun.b);
-    glUniform3f(u_sky_ambient, st.sky_ambient.r, st.sky_ambient.g, st.sky_ambient.b);
-    glUniform3f(u_ground_ambient, st.ground_ambient.r, st.ground_ambient.g, st.ground_ambient.b);
-    glUniform3f(u_eye, float(camera.eye[0]), float(camera.eye[1]), float(camera.eye[2]));
-    glUniform3f(u_fog_colour, st.horizon.r, st.horizon.g, st.horizon.b);
-    glUniform1f(u_fog_density, float(st.fog_density_1pm * camera.haze));
+    for (const LitProgram* p : {&per_vertex, &per_pixel}) {
+      use(*p);
+      glUniformMatrix4fv(p->u_viewproj, 1, GL_FALSE, vp.data());
+      glUniform3f(p->u_sun_dir, sun.x(), sun.y(), sun.z());
+      glUniform3f(p->u_sun, st.sun.r, st.sun.g, st.sun.b);
+      glUniform3f(p->u_sky_ambient, st.sky_ambient.r, st.sky_ambient.g, st.sky_ambient.b);
+      glUniform3f(p->u_ground_ambient, st.ground_ambient.r, st.ground_ambient.g,
+                  st.ground_ambient.b);
+      glUniform3f(p->u_eye, float(camera.eye[0]), float(camera.eye[1]), float(camera.eye[2]));
+      glUniform3f(p->u_fog_colour, st.horizon.r, st.horizon.g, st.horizon.b);
+      glUniform1f(p->u_fog_density, float(st.fog_density_1pm * camera.haze));
+    }
   }
   void material(Rgb tint, float alpha, Rgb emissive, float unlit, float specular) const {
-    glUniform4f(u_tint, tint.r, tint.g, tint.b, alpha);
-    glUniform3f(u_emissive, emissive.r, emissive.g, emissive.b);
-    glUniform1f(u_unlit, unlit);
-    glUniform1f(u_specular, specular);
+    glUniform4f(cur->u_tint, tint.r, tint.g, tint.b, alpha);
+    glUniform3f(cur->u_emissive, emissive.r, emissive.g, emissive.b);
+    glUniform1f(cur->u_unlit, unlit);
+    glUniform1f(cur->u_specular, specular);
   }
 };
 
 Renderer::Renderer(const Scene& scene, const RendererSettings& settings)
     : scene_(scene), settings_(settings), gpu_(std::make_unique<Gpu>()) {
   Gpu& g = *gpu_;
-  g.lit = gl::program("lit", kLitVs, kLitFs);
+  g.per_pixel.link("lit", kLitVs, kLitFs);
+  g.per_vertex.link("vertex-lit", kVertexLitVs, kVertexLitFs);
   g.sky = gl::program("sky", kSkyVs, kSkyFs);
   auto loc = [](GLuint p, const char* n) { return glGetUniformLocation(p, n); };
-  g.u_model = loc(g.lit, "u_model");
-  g.u_viewproj = loc(g.lit, "u_viewproj");
-  g.u_normal_mat = loc(g.lit, "u_normal_mat");
-  g.u_sun_dir = loc(g.lit, "u_sun_dir");
-  g.u_sun = loc(g.lit, "u_sun");
-  g.u_sky_ambient = loc(g.lit, "u_sky_ambient");
-  g.u_ground_ambient = loc(g.lit, "u_ground_ambient");
-  g.u_eye = loc(g.lit, "u_eye");
-  g.u_fog_colour = loc(g.lit, "u_fog_colour");
-  g.u_fog_density = loc(g.lit, "u_fog_density");
-  g.u_tint = loc(g.lit, "u_tint");
-  g.u_emissive = loc(g.lit, "u_emissive");
-  g.u_unlit = loc(g.lit, "u_unlit");
-  g.u_specular = loc(g.lit, "u_specular");
   g.s_inv = loc(g.sky, "u_inv_viewproj");
   g.s_zenith = loc(g.sky, "u_zenith");
   g.s_horizon = loc(g.sky, "u_horizon");
@@ -215,7 +287,8 @@ Renderer::~Renderer() {
   for (gl::GpuMesh* m : {&g.terrain, &g.overlay, &g.cones, &g.body, &g.lights, &g.wheel, &g.marker,
                          &g.shadow, &g.marks, &g.fullscreen})
     gl::release(*m);
-  glDeleteProgram(g.lit);
+  glDeleteProgram(g.per_pixel.id);
+  glDeleteProgram(g.per_vertex.id);
   glDeleteProgram(g.sky);
 }
 
@@ -330,20 +403,22 @@ void Renderer::draw(const FrameSnapshot& snap, const Camera& camera, int width, 
   // front where depth precision runs out in the distance.
   glEnable(GL_POLYGON_OFFSET_FILL);
   glPolygonOffset(-1, -2);
+  g.use(g.per_vertex);
   g.model(M4::Identity());
   g.material(white, 1, none, 0, 0.15f);
   // Opaque parts front to back (car, cones, road, terrain) so the depth test rejects hidden
   // fragments before they are shaded; llvmpipe's cost is mostly per fragment.
-  triangles_ = gl::drawVisible(g.overlay, scene_.overlay().chunks, vp);
+  triangles_ = gl::drawVisible(g.overlay, scene_.overlay(), vp);
   glDisable(GL_POLYGON_OFFSET_FILL);
   mark("road");
   g.model(M4::Identity());
   g.material(white, 1, none, 0, 0);
-  triangles_ += gl::drawVisible(g.terrain, scene_.terrain().chunks, vp, eye,
+  triangles_ += gl::drawVisible(g.terrain, scene_.terrain(), vp, eye,
                                 float(st.terrain_lod_distance_m));
   mark("terrain");
 
-  // Blended decals: tyre marks and the car's shadow, without depth writes.
+  // Blended decals: tyre marks and the car's shadow, without depth writes; unlit, so the
+  // per-vertex program gives the same colours.
   glEnable(GL_BLEND);
   glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
   glDepthMask(GL_FALSE);

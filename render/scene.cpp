@@ -86,9 +86,9 @@ void Scene::buildTerrain(const tracks::Track& track) {
     // Triangles in square blocks, one chunk each, so the renderer culls what is off screen.
     const uint32_t w = uint32_t(xi.size()), rows = uint32_t(yj.size());
     const uint32_t block = uint32_t(std::max(1, settings_.terrain_chunk_cells));
-    // Each block also gets coarser versions (every 2nd and 4th vertex) for the distance;
-    // the T-junctions between levels leave sub-centimetre cracks on these smooth hills, far
-    // from the camera.
+    // Each block also gets coarser versions (every 2nd, 4th, ... vertex) for the distance; the
+    // renderer picks them so a cell keeps about the same size on screen. The T-junctions between
+    // levels leave cracks a few centimetres deep on these smooth hills, far from the camera.
     auto patch = [&](uint32_t r0, uint32_t c0, uint32_t stride) {
       auto cuts = [&](uint32_t from, uint32_t n) {
         std::vector<uint32_t> v;
@@ -110,10 +110,18 @@ void Scene::buildTerrain(const tracks::Track& track) {
       for (uint32_t c0 = 0; c0 + 1 < w; c0 += block) {
         patch(r0, c0, 1);
         terrain_.endChunk();
-        patch(r0, c0, 2);
-        terrain_.endLod();
-        patch(r0, c0, 4);
-        terrain_.endLod();
+        size_t previous = terrain_.chunks.back().index_count;
+        for (int level = 1; level <= settings_.terrain_lod_levels; ++level) {
+          const size_t start = terrain_.indices.size();
+          patch(r0, c0, 1u << level);
+          const size_t count = terrain_.indices.size() - start;
+          if (count >= previous) {  // a block too small to coarsen further
+            terrain_.indices.resize(start);
+            break;
+          }
+          terrain_.endLod();
+          previous = count;
+        }
       }
   }
   if (terrain_.vertices.empty()) {

@@ -13,8 +13,9 @@ namespace render {
 
 struct SceneSettings {
   int max_terrain_vertices = 200000;   // terrain grid is decimated to at most this many [-]
-  int terrain_chunk_cells = 64;        // terrain culling blocks, cells of the decimated grid [-]
-  int road_chunk_rows = 100;           // road culling blocks, ribbon rows [-]
+  int terrain_chunk_cells = 32;        // terrain culling blocks, cells of the decimated grid [-]
+  int terrain_lod_levels = 4;          // coarser versions per block: every 2nd, 4th, ... vertex [-]
+  int road_chunk_rows = 25;            // road culling blocks, ribbon rows [-]
   double road_row_spacing_m = 2.0;     // road ribbon rows along the centre line [m]
   double road_column_spacing_m = 3.0;  // road ribbon columns across the road, at most [m]
   double overlay_lift_m = 0.03;        // road, kerbs and lines above the terrain [m]

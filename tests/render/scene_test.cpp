@@ -45,12 +45,17 @@ TEST(Scene, TerrainIsDecimatedToTheVertexBudgetAndChunkedWithCoarserLevels) {
   EXPECT_GT(scene.terrainStep(), 1);
   const auto& chunks = scene.terrain().chunks;
   ASSERT_GT(chunks.size(), 10u);
+  size_t full = 0;  // blocks with every coarser level (edge blocks may be too small for some)
   for (const MeshChunk& c : chunks) {
-    ASSERT_EQ(c.lods.size(), 2u);
-    EXPECT_LT(c.lods[0][1], c.index_count);  // every 2nd vertex: fewer triangles
-    EXPECT_LT(c.lods[1][1], c.lods[0][1]);
+    ASSERT_FALSE(c.lods.empty());
+    ASSERT_LE(c.lods.size(), size_t(st.terrain_lod_levels));
+    // Every 2nd, 4th, ... vertex: each level has fewer triangles than the one before.
+    for (size_t k = 0; k < c.lods.size(); ++k)
+      EXPECT_LT(c.lods[k][1], k == 0 ? c.index_count : c.lods[k - 1][1]);
+    full += c.lods.size() == size_t(st.terrain_lod_levels);
     EXPECT_LE(c.min[2], c.max[2]);
   }
+  EXPECT_GT(full, chunks.size() / 2);
 }
 
 TEST(Scene, SnowIsWhiteishAndAsphaltGrey) {
