@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <tuple>
 
 #include "render/car_model.h"
 #include "render/gl_util.h"
@@ -117,6 +118,20 @@ out vec4 frag;
 void main() { frag = v_colour; }
 )";
 
+// The sky's colour for a view direction: a gradient from the horizon up to the zenith, darker
+// below the horizon, and the sun's glow and disc.
+#define ESPLAB_SKY_COLOUR                                                          \
+  "uniform vec3 u_zenith;\n"                                                       \
+  "uniform vec3 u_horizon;\n"                                                      \
+  "uniform vec3 u_ground;\n"                                                       \
+  "uniform vec3 u_sun_dir;\n"                                                      \
+  "vec3 skyColour(vec3 d) {\n"                                                     \
+  "  vec3 c = d.z > 0.0 ? mix(u_horizon, u_zenith, pow(d.z, 0.6))\n"               \
+  "                     : mix(u_horizon, u_ground, clamp(-d.z * 6.0, 0.0, 1.0));\n" \
+  "  float s = max(dot(d, u_sun_dir), 0.0);\n"                                     \
+  "  return c + vec3(1.0, 0.95, 0.8) * (0.25 * pow(s, 12.0) + 0.8 * pow(s, 600.0));\n" \
+  "}\n"
+
 const char* kSkyVs = R"(#version 300 es
 layout(location = 0) in vec3 a_pos;
 uniform mat4 u_inv_viewproj;
@@ -131,22 +146,31 @@ void main() {
 }
 )";
 
-const char* kSkyFs = R"(#version 300 es
-precision highp float;
-in vec3 v_dir;
-uniform vec3 u_zenith;
-uniform vec3 u_horizon;
-uniform vec3 u_ground;
-uniform vec3 u_sun_dir;
+const char* kSkyFs = "#version 300 es\n"
+    "precision highp float;\n"
+    "in vec3 v_dir;\n"
+    "out vec4 frag;\n" ESPLAB_SKY_COLOUR
+    "void main() { frag = vec4(skyColour(normalize(v_dir)), 1.0); }\n";
+
+// The same colour per vertex of a screen grid, while the sun is well off screen (its disc then
+// adds nothing and its glow and the gradient are smooth): the sky fills the top of most frames,
+// and llvmpipe pays per pixel.
+const char* kSkyGridVs = "#version 300 es\n"
+    "layout(location = 0) in vec3 a_pos;\n"
+    "uniform mat4 u_inv_viewproj;\n"
+    "out vec4 v_colour;\n" ESPLAB_SKY_COLOUR
+    "void main() {\n"
+    "  vec4 a = u_inv_viewproj * vec4(a_pos.xy, -1.0, 1.0);\n"
+    "  vec4 b = u_inv_viewproj * vec4(a_pos.xy, 1.0, 1.0);\n"
+    "  v_colour = vec4(skyColour(normalize(b.xyz / b.w - a.xyz / a.w)), 1.0);\n"
+    "  gl_Position = vec4(a_pos.xy, 1.0, 1.0);\n"
+    "}\n";
+
+const char* kSkyGridFs = R"(#version 300 es
+precision mediump float;
+in vec4 v_colour;
 out vec4 frag;
-void main() {
-  vec3 d = normalize(v_dir);
-  vec3 c = d.z > 0.0 ? mix(u_horizon, u_zenith, pow(d.z, 0.6))
-                     : mix(u_horizon, u_ground, clamp(-d.z * 6.0, 0.0, 1.0));
-  float s = max(dot(d, u_sun_dir), 0.0);
-  c += vec3(1.0, 0.95, 0.8) * (0.25 * pow(s, 12.0) + 0.8 * pow(s, 600.0));
-  frag = vec4(c, 1.0);
-}
+void main() { frag = v_colour; }
 )";
 
 using M4 = Eigen::Matrix4f;
@@ -209,9 +233,13 @@ struct LitProgram {
 struct Renderer::Gpu {
   LitProgram per_pixel, per_vertex;
   const LitProgram* cur = &per_pixel;  // the program model() and material() set
-  GLuint sky = 0;
-  GLint s_inv = -1, s_zenith = -1, s_horizon = -1, s_ground = -1, s_sun_dir = -1;
-  gl::GpuMesh terrain, overlay, cones, body, lights, wheel, marker, shadow, marks, fullscreen;
+  // The sky per pixel (one screen triangle) and per vertex (a screen grid), same uniforms.
+  struct SkyProgram {
+    GLuint id = 0;
+    GLint inv = -1, zenith = -1, horizon = -1, ground = -1, sun_dir = -1;
+  } sky, sky_grid;
+  gl::GpuMesh terrain, overlay, cones, body, lights, wheel, marker, shadow, marks, fullscreen,
+      screen_grid;
   Mesh cone_batch;  // this frame's cones in world coordinates
   uint64_t marks_version = ~uint64_t(0);
   const TyreMarks* marks_source = nullptr;
@@ -255,13 +283,15 @@ Renderer::Renderer(const Scene& scene, const RendererSettings& settings)
   Gpu& g = *gpu_;
   g.per_pixel.link("lit", kLitVs, kLitFs);
   g.per_vertex.link("vertex-lit", kVertexLitVs, kVertexLitFs);
-  g.sky = gl::program("sky", kSkyVs, kSkyFs);
-  auto loc = [](GLuint p, const char* n) { return glGetUniformLocation(p, n); };
-  g.s_inv = loc(g.sky, "u_inv_viewproj");
-  g.s_zenith = loc(g.sky, "u_zenith");
-  g.s_horizon = loc(g.sky, "u_horizon");
-  g.s_ground = loc(g.sky, "u_ground");
-  g.s_sun_dir = loc(g.sky, "u_sun_dir");
+  for (auto [p, name, vs, fs] : {std::tuple{&g.sky, "sky", kSkyVs, kSkyFs},
+                                 std::tuple{&g.sky_grid, "sky-grid", kSkyGridVs, kSkyGridFs}}) {
+    p->id = gl::program(name, vs, fs);
+    p->inv = glGetUniformLocation(p->id, "u_inv_viewproj");
+    p->zenith = glGetUniformLocation(p->id, "u_zenith");
+    p->horizon = glGetUniformLocation(p->id, "u_horizon");
+    p->ground = glGetUniformLocation(p->id, "u_ground");
+    p->sun_dir = glGetUniformLocation(p->id, "u_sun_dir");
+  }
 
   g.terrain = gl::upload(scene.terrain());
   g.overlay = gl::upload(scene.overlay());
@@ -279,17 +309,32 @@ Renderer::Renderer(const Scene& scene, const RendererSettings& settings)
   tri.add({-1, 3, 0}, {0, 0, 1}, {});
   tri.triangle(0, 1, 2);
   g.fullscreen = gl::upload(tri);
+  // Screen grid for the per-vertex sky: rows close together, since the gradient's pow(z, 0.6)
+  // bends sharply just above the horizon.
+  Mesh grid;
+  const int cols = 16, rows = 64;
+  for (int j = 0; j <= rows; ++j)
+    for (int i = 0; i <= cols; ++i)
+      grid.add({-1.0f + 2.0f * float(i) / cols, -1.0f + 2.0f * float(j) / rows, 0}, {0, 0, 1}, {});
+  for (int j = 0; j < rows; ++j)
+    for (int i = 0; i < cols; ++i) {
+      const uint32_t a = uint32_t(j * (cols + 1) + i);
+      grid.triangle(a, a + 1, a + cols + 2);
+      grid.triangle(a, a + cols + 2, a + cols + 1);
+    }
+  g.screen_grid = gl::upload(grid);
   gl::check("Renderer setup");
 }
 
 Renderer::~Renderer() {
   Gpu& g = *gpu_;
   for (gl::GpuMesh* m : {&g.terrain, &g.overlay, &g.cones, &g.body, &g.lights, &g.wheel, &g.marker,
-                         &g.shadow, &g.marks, &g.fullscreen})
+                         &g.shadow, &g.marks, &g.fullscreen, &g.screen_grid})
     gl::release(*m);
   glDeleteProgram(g.per_pixel.id);
   glDeleteProgram(g.per_vertex.id);
-  glDeleteProgram(g.sky);
+  glDeleteProgram(g.sky.id);
+  glDeleteProgram(g.sky_grid.id);
 }
 
 void Renderer::draw(const FrameSnapshot& snap, const Camera& camera, int width, int height,
@@ -445,13 +490,19 @@ void Renderer::draw(const FrameSnapshot& snap, const Camera& camera, int width, 
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LEQUAL);
   glDepthMask(GL_FALSE);
-  glUseProgram(g.sky);
-  glUniformMatrix4fv(g.s_inv, 1, GL_FALSE, inv.data());
-  glUniform3f(g.s_zenith, st.zenith.r, st.zenith.g, st.zenith.b);
-  glUniform3f(g.s_horizon, st.horizon.r, st.horizon.g, st.horizon.b);
-  glUniform3f(g.s_ground, 0.5f * st.horizon.r, 0.5f * st.horizon.g, 0.5f * st.horizon.b);
-  glUniform3f(g.s_sun_dir, sun.x(), sun.y(), sun.z());
-  gl::draw(g.fullscreen);
+  // The sun as a point at infinity in clip space: in front of the eye and within half a screen
+  // beyond the frame's edges (tens of degrees), its disc may show, so the sky goes per pixel.
+  const Eigen::Vector4f sun_clip = vp_m * Eigen::Vector4f(sun.x(), sun.y(), sun.z(), 0);
+  const bool sun_near = sun_clip.w() > 0 && std::abs(sun_clip.x()) < 2 * sun_clip.w() &&
+                        std::abs(sun_clip.y()) < 2 * sun_clip.w();
+  const Gpu::SkyProgram& sky = sun_near ? g.sky : g.sky_grid;
+  glUseProgram(sky.id);
+  glUniformMatrix4fv(sky.inv, 1, GL_FALSE, inv.data());
+  glUniform3f(sky.zenith, st.zenith.r, st.zenith.g, st.zenith.b);
+  glUniform3f(sky.horizon, st.horizon.r, st.horizon.g, st.horizon.b);
+  glUniform3f(sky.ground, 0.5f * st.horizon.r, 0.5f * st.horizon.g, 0.5f * st.horizon.b);
+  glUniform3f(sky.sun_dir, sun.x(), sun.y(), sun.z());
+  gl::draw(sun_near ? g.fullscreen : g.screen_grid);
   glDepthMask(GL_TRUE);
   glBindVertexArray(0);
   mark("sky");
