@@ -209,7 +209,9 @@ void BM_Capture_Race_Chase(benchmark::State& state) {
 }
 BENCHMARK(BM_Capture_Race_Chase)
     ->Args({1280, 720, 4})
+    ->Args({1280, 720, 0})
     ->Args({640, 360, 4})
+    ->Args({640, 360, 0})
     ->Iterations(1)
     ->Unit(benchmark::kSecond)
     ->UseRealTime();

@@ -13,7 +13,7 @@ namespace render {
 
 struct SceneSettings {
   int max_terrain_vertices = 200000;   // terrain grid is decimated to at most this many [-]
-  int terrain_chunk_cells = 32;        // terrain culling blocks, cells of the decimated grid [-]
+  int terrain_chunk_cells = 16;        // terrain culling blocks, cells of the decimated grid [-]
   int terrain_lod_levels = 4;          // coarser versions per block: every 2nd, 4th, ... vertex [-]
   int road_chunk_rows = 25;            // road culling blocks, ribbon rows [-]
   double road_row_spacing_m = 2.0;     // road ribbon rows along the centre line [m]
