@@ -26,12 +26,20 @@ GlfwWindow::GlfwWindow(const WindowSettings& settings) {
     throw render::RenderError("play: cannot open a window: " + lastGlfwError() +
                               " (is DISPLAY set? under no display: xvfb-run -a esplab play …)");
   glfwWindowHint(GLFW_CLIENT_API, GLFW_OPENGL_ES_API);
-  glfwWindowHint(GLFW_CONTEXT_CREATION_API, GLFW_EGL_CONTEXT_API);
   glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
   glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 0);
   glfwWindowHint(GLFW_DEPTH_BITS, 24);
   glfwWindowHint(GLFW_RESIZABLE, GLFW_TRUE);
-  window_ = glfwCreateWindow(settings.width, settings.height, settings.title.c_str(), nullptr, nullptr);
+  const char* api = "EGL";
+  if (settings.native_context_first) {
+    glfwWindowHint(GLFW_CONTEXT_CREATION_API, GLFW_NATIVE_CONTEXT_API);
+    window_ = glfwCreateWindow(settings.width, settings.height, settings.title.c_str(), nullptr, nullptr);
+    if (window_) api = "native";
+  }
+  if (!window_) {
+    glfwWindowHint(GLFW_CONTEXT_CREATION_API, GLFW_EGL_CONTEXT_API);
+    window_ = glfwCreateWindow(settings.width, settings.height, settings.title.c_str(), nullptr, nullptr);
+  }
   if (!window_) {
     const std::string why = lastGlfwError();
     glfwTerminate();
@@ -45,7 +53,7 @@ GlfwWindow::GlfwWindow(const WindowSettings& settings) {
   const char* renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
   const char* version = reinterpret_cast<const char*>(glGetString(GL_VERSION));
   description_ = std::string(renderer ? renderer : "?") + ", " + (version ? version : "?") +
-                 ", GLFW " + glfwGetVersionString() + " window (EGL)";
+                 ", GLFW " + glfwGetVersionString() + " window (" + api + " context)";
 }
 
 GlfwWindow::~GlfwWindow() {

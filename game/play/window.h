@@ -1,6 +1,6 @@
 #pragma once
-// The player's window: GLFW for the window, its GLES 3 context (created through EGL, the same
-// API the headless renderer uses) and the keyboard. It implements render::GlContext around the
+// The player's window: GLFW for the window, its GLES 3 context (the window system's own API,
+// GLX on X11, else EGL, the API the headless renderer uses) and the keyboard. It implements render::GlContext around the
 // window's default framebuffer, so render/ draws into it unchanged and never sees GLFW.
 #include <functional>
 #include <string>
@@ -16,6 +16,10 @@ struct WindowSettings {
   int height = 720;        // [px]
   std::string title = "esplab play";
   int swap_interval = 1;   // buffer swaps per display refresh (1: draw at the display rate, 0: free)
+  // The GLES context through the window system's own API (GLX on X11) first, EGL if that fails.
+  // With Mesa's software renderer GLX hands each frame to the X server in shared memory; EGL's
+  // X11 path sends it through the socket, which cost as much CPU as drawing it (Xvfb, 1280x720).
+  bool native_context_first = true;
 };
 
 class GlfwWindow : public render::GlContext {
