@@ -12,7 +12,12 @@
 #include <algorithm>
 #include <cmath>
 
-#include "game/capture/capture.h"
+#include <chrono>
+#include <memory>
+
+#include "game/capture/snapshot.h"
+#include "game/manoeuvres/manoeuvre.h"
+#include "render/capture.h"
 #include "game/manoeuvres/track_library.h"
 #include "render/egl_context.h"
 #include "render/frame_profile.h"
@@ -183,29 +188,56 @@ BENCHMARK(BM_FrameParts_Race_Chase)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
-// `esplab capture -m race --mode race --from 10s --to 15s --camera chase --size WxH --msaa N`
-// with no output files: frames per wall second with the physics between frames, the issue's
-// figure (render_fps).
+// `esplab capture -m race --mode race --from 10s --to 15s --camera chase --size WxH --msaa N`'s
+// loop without writing files: the race run's physics, the snapshot, tyre marks and strip chart at
+// 100 Hz, and a frame (draw + HUD + readback) every 1/30 s of simulated time. fps: frames per
+// wall second from the first frame to the last, the figure capture reports as render_fps.
 void BM_Capture_Race_Chase(benchmark::State& state) {
   game::RunSettings rs;
   rs.manoeuvre = "race";
   rs.mode = "race";
   rs.telemetry_hz = 0;
-  game::CaptureRunSettings cs;
-  cs.render.frame = {int(state.range(0)), int(state.range(1)), int(state.range(2))};
-  cs.from_s = 10;
-  cs.to_s = 15;
-  double fps = 0, frames = 0;
-  const double cpu0 = processCpu_s();
+  render::CaptureSettings cs;
+  cs.frame = {int(state.range(0)), int(state.range(1)), int(state.range(2))};
+  const double from_s = 10, to_s = 15, fps_sim = 30;
+  double fps = 0, frames = 0, cpu_frames_s = 0;
   for (auto _ : state) {
     game::TrackLibrary library;
-    const game::CaptureOutcome out = game::captureRun(rs, library, cs);
-    fps += out.render_fps;
-    frames += out.frames_written;
+    game::SnapshotBuilder builder;
+    render::TyreMarks marks;
+    render::StripChartHistory chart;
+    std::unique_ptr<render::FrameCapture> capture;
+    int k = 0;
+    std::chrono::steady_clock::time_point first{}, last{};
+    double cpu_first = 0;
+    game::RunHooks hooks;
+    hooks.after_tick = [&](const game::Simulation& sim) {
+      builder.tick(sim);
+      if (!capture) capture = std::make_unique<render::FrameCapture>(sim.track(), cs);
+      if (sim.tick() % 10 == 0) {
+        const render::FrameSnapshot snap = builder.snapshot(sim);
+        marks.add(snap);
+        chart.push(snap.time_s, snap.yaw_rate_radps, snap.yaw_ref_radps, snap.body_slip_rad);
+      }
+      const double t = from_s + k / fps_sim;
+      if (t >= to_s || sim.tick() != std::llround(t / rs.step_s)) return;
+      if (k == 0) {
+        first = std::chrono::steady_clock::now();
+        cpu_first = processCpu_s();
+      }
+      benchmark::DoNotOptimize(capture->render(builder.snapshot(sim), &marks, &chart).rgba.data());
+      last = std::chrono::steady_clock::now();
+      ++k;
+      if (from_s + k / fps_sim >= to_s) cpu_frames_s += processCpu_s() - cpu_first;
+    };
+    game::runManoeuvre(rs, library, hooks);
+    const double wall = std::chrono::duration<double>(last - first).count();
+    fps += wall > 0 ? k / wall : 0;
+    frames += k;
   }
   const double runs = double(std::max<int64_t>(1, state.iterations()));
   state.counters["fps"] = fps / runs;
-  state.counters["cpu_ms_per_frame"] = 1e3 * (processCpu_s() - cpu0) / std::max(1.0, frames);
+  state.counters["cpu_ms_per_frame"] = 1e3 * cpu_frames_s / std::max(1.0, frames);
 }
 BENCHMARK(BM_Capture_Race_Chase)
     ->Args({1280, 720, 4})
