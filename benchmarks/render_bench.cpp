@@ -125,7 +125,8 @@ BENCHMARK(BM_Frame_ClearAndReadback)
 
 // The same frames with every part of a frame timed alone (glFinish between parts, so the sum is
 // more than BM_Frame's frame): CPU ms per frame of each part, all threads, as counters, and a
-// table with wall time, draw calls and triangles on stdout.
+// table with wall time, draw calls and triangles on stdout (one per trial run Google Benchmark
+// makes to pick the iteration count; the last one is the run reported).
 void BM_FrameParts_Race_Chase(benchmark::State& state) {
   const int w = int(state.range(0)), h = int(state.range(1));
   render::HeadlessContext ctx({w, h, int(state.range(2))});
