@@ -118,6 +118,24 @@ void visitFields(ModeSettings& m, V& v) {
   });
 }
 
+// Lists the keys (modeKeys): the same walk as loading and saving, collecting paths and ranges.
+class ModeKeyLister {
+ public:
+  ModeKeyLister(std::vector<ModeKey>& keys, std::string prefix) : keys_(keys), prefix_(std::move(prefix)) {}
+  void number(const char* key, double&, double, double min, double max) {
+    keys_.push_back({prefix_ + key, true, min, max});
+  }
+  void flag(const char* key, bool&) { keys_.push_back({prefix_ + key, false, 0, 0}); }
+  void group(const char* key, const std::function<void(ModeKeyLister&)>& body) {
+    ModeKeyLister inner(keys_, prefix_ + key + ".");
+    body(inner);
+  }
+
+ private:
+  std::vector<ModeKey>& keys_;
+  std::string prefix_;
+};
+
 // "known modes: normal, sport, …, or a mode .json file" for the errors of loadMode.
 std::string knownModesText() {
   std::string text = "known modes:";
@@ -207,6 +225,42 @@ ModeSettings loadMode(const std::string& name_or_path) {
   const size_t slash = s.find_last_of('/');
   const std::string stem = s.substr(slash == std::string::npos ? 0 : slash + 1);
   return loadModeFile(s, stem.substr(0, stem.size() - 5));
+}
+
+const std::vector<ModeKey>& modeKeys() {
+  static const std::vector<ModeKey> keys = [] {
+    std::vector<ModeKey> k;
+    ModeSettings scratch;
+    ModeKeyLister lister(k, "");
+    visitFields(scratch, lister);
+    return k;
+  }();
+  return keys;
+}
+
+const ModeKey* findModeKey(std::string_view path) {
+  for (const ModeKey& k : modeKeys())
+    if (k.path == path) return &k;
+  return nullptr;
+}
+
+ModeSettings withModeValues(const ModeSettings& base,
+                            const std::vector<std::pair<std::string, double>>& values,
+                            const std::string& file) {
+  esplab::Json j = modeToJson(base);
+  for (const auto& [path, value] : values) {
+    const ModeKey* key = findModeKey(path);
+    if (!key) throw esplab::LoadError(file, path, "not a key of the mode file");
+    if (!key->is_number) throw esplab::LoadError(file, path, "is a true/false key, not a number");
+    // modeKeys paths are "group.key" at most: walk them without a general path parser.
+    const size_t dot = path.find('.');
+    if (dot == std::string::npos)
+      j[path] = value;
+    else
+      j[path.substr(0, dot)][path.substr(dot + 1)] = value;
+  }
+  // Through the loader itself, so a candidate is held to exactly the rules a file is.
+  return parseMode(j.dump(), file, base.name);
 }
 
 esplab::Json modeToJson(const ModeSettings& mode) {

@@ -7,6 +7,7 @@
 #include <numbers>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "common/json_reader.h"
@@ -108,5 +109,25 @@ ModeSettings parseMode(std::string_view text, const std::string& file, const std
 esplab::Json modeToJson(const ModeSettings& mode);
 
 std::string modeFilePath(const std::string& name);
+
+// One key of the mode file, as a dotted path ("abs.slip_release_pct"), with the range the loader
+// accepts for a number (in the key's own unit). The list comes from the same field description
+// the loader and modeToJson use, so it cannot drift from the file format.
+struct ModeKey {
+  std::string path;        // "ecu_rate_hz", "tcs.slip_target_pct", …
+  bool is_number = true;   // false: a true/false key ("abs.enabled")
+  double min = 0, max = 0; // accepted range of a number [key's unit]
+};
+// Every key of the mode file, in file order.
+const std::vector<ModeKey>& modeKeys();
+// The key with this path, or nullptr.
+const ModeKey* findModeKey(std::string_view path);
+
+// `base` with numeric keys set (path, value in the key's unit), checked as a loaded file is
+// (each key's range and the cross-field rules): what `esplab tune` evaluates. Throws
+// esplab::LoadError naming `file` and the key path (an unknown or true/false key included).
+ModeSettings withModeValues(const ModeSettings& base,
+                            const std::vector<std::pair<std::string, double>>& values,
+                            const std::string& file);
 
 }  // namespace esp

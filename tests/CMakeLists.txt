@@ -24,6 +24,7 @@ esplab_module_tests(game/manoeuvres esplab_manoeuvres)
 esplab_module_tests(game/capture esplab_capture)
 esplab_module_tests(game/report esplab_report)
 esplab_module_tests(game/batch esplab_batch)
+esplab_module_tests(game/tune esplab_tune)
 esplab_module_tests(game/cli esplab_cli)
 esplab_module_tests(game/play esplab_play)
 # The play smoke test (tests/game/play/player_smoke_test.cpp) runs the built esplab under Xvfb.

@@ -40,10 +40,10 @@ RunResult runFmvss(const RunSettings& rs, std::shared_ptr<const tracks::Track> t
 RunResult runFmvss(const RunSettings& rs, std::shared_ptr<const tracks::Track> track,
                    const FmvssProcedure& procedure) {
   const auto t0 = std::chrono::steady_clock::now();
-  const std::string mode_name = rs.mode.empty() ? "normal" : rs.mode;
   const std::string car_path = rs.car.empty() ? physics::defaultCarPath() : rs.car;
   const physics::CarSettings car = physics::loadCar(car_path);
-  const esp::ModeSettings mode = esp::loadMode(mode_name);
+  const ResolvedMode resolved = resolveMode(rs, "normal");
+  const esp::ModeSettings& mode = *resolved.mode;
   const double v0 = (rs.speed_kmh > 0 ? rs.speed_kmh : 80) / 3.6;
   // S7.9: the car coasts in high gear: the car file's top gear, not a literal. S7.6 names no
   // gear for the slowly increasing steer (only the 80 km/h held); it uses the same one, so one
@@ -59,7 +59,7 @@ RunResult runFmvss(const RunSettings& rs, std::shared_ptr<const tracks::Track> t
   r.driver = "open-loop";
   r.aggressiveness = rs.aggressiveness;
   r.car_hash = fileHash(car_path);
-  r.mode_hash = fileHash(modeFile(mode_name));
+  r.mode_hash = resolved.hash;
   auto setupAt = [&](double speed) {
     SimulationSetup s;
     s.track = track;

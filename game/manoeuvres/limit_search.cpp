@@ -24,7 +24,7 @@ RunResult findMaxPassSpeed(const RunSettings& rs, TrackLibrary& library) {
     return out.completed && out.results.value("pass", false);
   };
   auto finish = [&](RunResult r, const nlohmann::json& max_pass) {
-    r.results["max_pass_speed_kmh"] = max_pass;
+    r.results[kMaxPassSpeedMetric] = max_pass;
     r.simulated_s = simulated;
     r.setup_s = setup;
     r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -82,6 +82,10 @@ struct ManoeuvreInfo {
   std::function<std::unique_ptr<Manoeuvre>()> make;
   // Series manoeuvres: the whole run (e.g. FMVSS 126's 6 + 68 simulations).
   std::function<RunResult(const RunSettings&, TrackLibrary&)> run_series;
+  // Numeric or true/false keys of RunResult::results that name a measured quantity (what
+  // `esplab tune` may optimise); each is written by every run that gets far enough to measure it.
+  // A limit search adds kMaxPassSpeedMetric (game/manoeuvres/manoeuvres.h).
+  std::vector<std::string> result_metrics;
 
   bool accepts(RunOption o) const { return (options & o) != 0; }
 };

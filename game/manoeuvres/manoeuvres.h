@@ -1,9 +1,14 @@
 #pragma once
 // Running a manoeuvre (`esplab run --manoeuvre NAME`): the settings a user gives, and the run.
 // The manoeuvres themselves are listed in game/manoeuvres/manoeuvre.h.
+#include <memory>
 #include <string>
 
 #include "game/sim/run_result.h"
+
+namespace esp {
+struct ModeSettings;
+}
 
 namespace game {
 
@@ -12,6 +17,9 @@ class TrackLibrary;
 struct RunSettings {
   std::string manoeuvre;          // a name from manoeuvreList() (game/manoeuvres/manoeuvre.h)
   std::string mode;               // mode name or .json file; "" = the manoeuvre's default
+  // Set: run with this mode from memory instead of loading `mode` (a tune's candidate, built
+  // per evaluation by many threads at once); the mode hash is that of its file text.
+  std::shared_ptr<const esp::ModeSettings> mode_settings;
   std::string track;              // track name or file; "" = the manoeuvre's default
   std::string car;                // car file; "" = the built-in 997
   double aggressiveness = 1.0;    // path driver: 1.0 at the grip limit, > 1 asks too much [-]
@@ -44,8 +52,18 @@ RunResult runManoeuvre(const RunSettings& settings, TrackLibrary& library);
 // (for the mode hash in results and input-log headers).
 std::string modeFile(const std::string& mode_name);
 
+// The mode a run uses (mode_settings, else `mode`, else `default_mode`) and the hash of its
+// file (the file's for a loaded mode, modeToJson's text for one from memory).
+struct ResolvedMode {
+  std::shared_ptr<const esp::ModeSettings> mode;
+  std::string hash;
+};
+ResolvedMode resolveMode(const RunSettings& settings, const std::string& default_mode);
+
 // The highest entry speed at which a cone course passes, searched as a proving ground runs the
 // test (game/manoeuvres/limit_search.cpp); the best passing run with `max_pass_speed_kmh`.
 RunResult findMaxPassSpeed(const RunSettings& settings, TrackLibrary& library);
+// The result key findMaxPassSpeed adds: the highest passing entry speed [km/h].
+inline constexpr const char* kMaxPassSpeedMetric = "max_pass_speed_kmh";
 
 }  // namespace game

@@ -23,25 +23,40 @@ RunResult runFmvssSeries(const RunSettings& rs, TrackLibrary& library) {
 }  // namespace
 
 const std::vector<ManoeuvreInfo>& manoeuvreList() {
+  // The stops' measured results (game/manoeuvres/brake.cpp); split-mu adds the yaw it must hold.
+  static const std::vector<std::string> kStopMetrics = {"stopping_distance_m", "max_retardation_mps2", "wheel_lock_time_s",
+                                                 "distance_ratio", "slip_band_fraction_min", "abs_cycles_per_s_min",
+                                                 "max_lock_duration_s"};
+  static const std::vector<std::string> kSplitStopMetrics = [] {
+    std::vector<std::string> m = kStopMetrics;
+    for (const char* k : {"yaw_deviation_deg", "steering_needed_deg", "lateral_deviation_m"}) m.push_back(k);
+    return m;
+  }();
   static const std::vector<ManoeuvreInfo> list = {
       {"brake", "100-0 km/h stop with the full pedal, gear held (thesis 2.6.1)", "brake-test", "abs",
        {"none", "abs"}, 0.15, kLoopOptions | kOptionGear, {{0, 2, 4}, {}, {}, false}, true, [] { return makeStop(false); },
-       nullptr},
+       nullptr, kStopMetrics},
       {"accel", "0-100 km/h from a standing start, pedal flat (thesis 2.6.2)", "accel-test", "abs-tcs",
-       {"none", "abs-tcs"}, 0.15, kLoopOptions, {{}, {5, 10, 15}, {}, false}, true, [] { return makeAccel(); }, nullptr},
+       {"none", "abs-tcs"}, 0.15, kLoopOptions, {{}, {5, 10, 15}, {}, false}, true, [] { return makeAccel(); }, nullptr,
+       {"t_0_100_s", "mean_long_accel_mps2"}},
       {"skidpad", "one fast lap of the 200 m circle from a standing start (thesis 2.6.3)", "skidpad", "race-low",
-       kLowMuModes, 2.5, kLoopOptions, {}, false, [] { return makeSkidpad(); }, nullptr},
+       kLowMuModes, 2.5, kLoopOptions, {}, false, [] { return makeSkidpad(); }, nullptr,
+       {"lap_completed"}},
       {"lane-change", "ISO 3888-2 obstacle avoidance at the entry speed (thesis 2.6.4)", "lane-change", "race-low",
-       kLowMuModes, 6, kLoopOptions | kOptionFindMaxSpeed, {}, false, [] { return makeConeCourse(true); }, nullptr},
+       kLowMuModes, 6, kLoopOptions | kOptionFindMaxSpeed, {}, false, [] { return makeConeCourse(true); }, nullptr,
+       {"entry_speed_kmh", "pass"}},
       {"slalom", "five cones 15 m apart at the entry speed (thesis 2.6.5)", "slalom", "race-low", kLowMuModes, 1.7,
-       kLoopOptions | kOptionFindMaxSpeed, {}, false, [] { return makeConeCourse(false); }, nullptr},
+       kLoopOptions | kOptionFindMaxSpeed, {}, false, [] { return makeConeCourse(false); }, nullptr,
+       {"entry_speed_kmh", "pass", "cones_passed"}},
       {"race", "timed laps of the race track on the racing line (thesis 2.6.6)", "race", "race",
        {"normal", "sport", "race", "off", "abs-tcs"}, 5, kLoopOptions | kOptionLaps, {{}, {}, {0.95, 1.08}}, false,
-       [] { return makeRace(); }, nullptr},
+       [] { return makeRace(); }, nullptr, {"lap_time_s", "lap_ratio_to_qss", "cut"}},
       {"split-mu", "100-0 km/h stop with ice under the left wheels", "split-mu", "abs", {"none", "abs"}, 0.15,
-       kLoopOptions | kOptionGear, {}, true, [] { return makeStop(true); }, nullptr},
+       kLoopOptions | kOptionGear, {}, true, [] { return makeStop(true); }, nullptr,
+       kSplitStopMetrics},
       {"fmvss126", "FMVSS 126 / GTR 8 sine with dwell: A, then the amplitude series both ways", "", "normal",
-       {"normal", "off"}, 5, 0, {}, false, nullptr, runFmvssSeries},
+       {"normal", "off"}, 5, 0, {}, false, nullptr, runFmvssSeries,
+       {"pass", "a_deg", "first_failing_amplitude_a"}},
   };
   return list;
 }

@@ -59,14 +59,20 @@ std::string modeFile(const std::string& mode_name) {
                                                                                    : esp::modeFilePath(mode_name);
 }
 
+ResolvedMode resolveMode(const RunSettings& rs, const std::string& default_mode) {
+  if (rs.mode_settings) return {rs.mode_settings, textHash(esp::modeToJson(*rs.mode_settings).dump(2))};
+  const std::string mode_name = rs.mode.empty() ? default_mode : rs.mode;
+  return {std::make_shared<const esp::ModeSettings>(esp::loadMode(mode_name)), fileHash(modeFile(mode_name))};
+}
+
 RunResult runOnce(const ManoeuvreInfo& info, const RunSettings& rs, TrackLibrary& library,
                   const RunHooks& hooks) {
   const auto t0 = std::chrono::steady_clock::now();
   const std::string track_name = rs.track.empty() ? info.default_track : rs.track;
-  const std::string mode_name = rs.mode.empty() ? info.default_mode : rs.mode;
+  const std::string mode_name = rs.mode_settings ? rs.mode_settings->name : rs.mode.empty() ? info.default_mode : rs.mode;
   const std::string car_path = rs.car.empty() ? physics::defaultCarPath() : rs.car;
-  RunContext c{rs, physics::loadCar(car_path), esp::loadMode(mode_name), resolveTrack(info, rs, library), 1.0,
-               library};
+  const ResolvedMode resolved = resolveMode(rs, info.default_mode);
+  RunContext c{rs, physics::loadCar(car_path), *resolved.mode, resolveTrack(info, rs, library), 1.0, library};
   if (rs.tcs_slip_pct > 0) c.mode = c.mode.withTcsSlipTarget(rs.tcs_slip_pct / 100);
   const auto& start = c.track->startPose();
   c.mu = rs.mu > 0 ? rs.mu : c.track->muAt(start.x_m, start.y_m);
@@ -83,7 +89,7 @@ RunResult runOnce(const ManoeuvreInfo& info, const RunSettings& rs, TrackLibrary
   header.entry_speed_kmh = units::mpsToKmh(setup.initial_speed_mps);  // as resolved (0 = standing start)
   header.mode = mode_name;
   header.car_hash = fileHash(car_path);
-  header.mode_hash = fileHash(modeFile(mode_name));
+  header.mode_hash = resolved.hash;
   header.mu = rs.mu;
   header.tcs_slip_pct = rs.tcs_slip_pct;
   header.initial_gear = setup.initial_gear;

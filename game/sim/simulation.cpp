@@ -15,17 +15,23 @@ namespace {
 constexpr double kRad2Deg = 180 / kPi;
 }  // namespace
 
-std::string fileHash(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return "";
+std::string textHash(std::string_view text) {
   uint64_t h = 1469598103934665603ull;
-  for (std::istreambuf_iterator<char> it(in), end; it != end; ++it) {
-    h ^= static_cast<unsigned char>(*it);
+  for (char c : text) {
+    h ^= static_cast<unsigned char>(c);
     h *= 1099511628211ull;
   }
   std::ostringstream os;
   os << std::hex << h;
   return os.str();
+}
+
+std::string fileHash(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return "";
+  std::ostringstream content;
+  content << in.rdbuf();
+  return textHash(content.str());
 }
 
 esp::VehicleParams vehicleParams(const physics::CarSettings& car) {

@@ -6,6 +6,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "esp/controller.h"
@@ -104,6 +105,8 @@ class Simulation {
   std::optional<esp::ModeSettings> pending_mode_;  // applied at the next tick boundary
 };
 
+// FNV-1a of a text [hex]: fileHash of a file with this content.
+std::string textHash(std::string_view text);
 // FNV-1a of a file's bytes as hex ("" if unreadable): car and mode file hashes for the lap book.
 std::string fileHash(const std::string& path);
 esp::VehicleParams vehicleParams(const physics::CarSettings& car);

@@ -190,4 +190,50 @@ TEST(Mode, TcsSlipTargetCanBeOverriddenForTheCompareJob) {
   EXPECT_THROW(base.withTcsSlipTarget(0.01), std::invalid_argument);
 }
 
+
+
+// modeKeys is the tune spec's list of key paths: it must name every key a saved mode holds.
+TEST(ModeKeys, ListEveryKeyOfASavedModeWithItsRange) {
+  const esplab::Json saved = esp::modeToJson(ModeSettings{});
+  size_t leaves = 0;
+  for (auto it = saved.begin(); it != saved.end(); ++it) {
+    if (it.key() == "description" || it.key() == "surface") continue;
+    if (it.value().is_object()) {
+      for (auto in = it.value().begin(); in != it.value().end(); ++in) {
+        ++leaves;
+        const esp::ModeKey* k = esp::findModeKey(it.key() + "." + in.key());
+        ASSERT_NE(k, nullptr) << it.key() << "." << in.key();
+        EXPECT_EQ(k->is_number, in.value().is_number());
+      }
+    } else {
+      ++leaves;
+      ASSERT_NE(esp::findModeKey(it.key()), nullptr) << it.key();
+    }
+  }
+  EXPECT_EQ(leaves, esp::modeKeys().size());
+  const esp::ModeKey* slip = esp::findModeKey("tcs.slip_target_pct");
+  ASSERT_NE(slip, nullptr);
+  EXPECT_EQ(slip->min, 2);  // the loader's range (esp/mode.cpp), in the key's unit
+  EXPECT_EQ(slip->max, 35);
+  EXPECT_EQ(esp::findModeKey("tcs.slip_target"), nullptr);
+}
+
+TEST(ModeKeys, WithModeValuesSetsKeysInTheirUnitAndChecksLikeTheLoader) {
+  const ModeSettings m = esp::withModeValues(ModeSettings{}, {{"tcs.slip_target_pct", 12.5}, {"ecu_rate_hz", 500}}, "spec.json");
+  EXPECT_DOUBLE_EQ(m.tcs.slip_target, 0.125);
+  EXPECT_DOUBLE_EQ(m.ecu_rate_hz, 500);
+  EXPECT_EQ(m.abs.slip_release, ModeSettings{}.abs.slip_release);
+  try {
+    esp::withModeValues(ModeSettings{}, {{"tcs.slip_target_pct", 50}}, "spec.json");
+    FAIL() << "out of range accepted";
+  } catch (const esplab::LoadError& e) {
+    EXPECT_EQ(e.file(), "spec.json");
+    EXPECT_EQ(e.where(), "tcs.slip_target_pct");
+  }
+  // The cross-field rule of a file holds for a candidate too (reapply below release).
+  EXPECT_THROW(esp::withModeValues(ModeSettings{}, {{"abs.slip_release_pct", 5}}, "spec.json"), esplab::LoadError);
+  EXPECT_THROW(esp::withModeValues(ModeSettings{}, {{"abs.enabled", 1}}, "spec.json"), esplab::LoadError);
+  EXPECT_THROW(esp::withModeValues(ModeSettings{}, {{"abs.nonsense", 1}}, "spec.json"), esplab::LoadError);
+}
+
 }  // namespace

@@ -1,0 +1,5 @@
+# `esplab tune`: spec parsing, candidate evaluation over the manoeuvres, NLopt stages with a replayable journal, the tune report.
+pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt)
+file(GLOB TUNE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(esplab_tune STATIC ${TUNE_SOURCES})
+target_link_libraries(esplab_tune PUBLIC esplab_report PRIVATE esplab_warnings PkgConfig::NLOPT)
