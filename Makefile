@@ -8,14 +8,14 @@ SAN_BUILD ?= build-sanitize
 DEB_PACKAGES := build-essential cmake pkg-config libbullet-dev libeigen3-dev nlohmann-json3-dev \
   libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev libpng-dev libsqlite3-dev libevdev-dev \
   libmatio-dev libegl-dev libgles-dev libegl-mesa0 libplplot-dev plplot-driver-cairo python3-scipy libcairo2-dev \
-  libgl1-mesa-dri libfreetype-dev fonts-dejavu-core libavcodec-dev libavformat-dev libswscale-dev \
+  libgl1-mesa-dri libnlopt-dev libnlopt-cxx-dev libfreetype-dev fonts-dejavu-core libavcodec-dev libavformat-dev libswscale-dev \
   libavutil-dev libglfw3-dev xvfb xauth
 
 # Only for `make fuzz`: clang and its libFuzzer runtime (not needed for the quick start).
 FUZZ_PACKAGES := clang libclang-rt-14-dev
 FUZZ_BUILD ?= build-fuzz
 FUZZ_S ?= 60
-FUZZ_TARGETS := car mode track circuit_csv input_log evemu mapping
+FUZZ_TARGETS := car mode track circuit_csv input_log evemu mapping tune_spec
 
 .PHONY: deps build test test-sanitize run bench play-bench clean fuzz-deps fuzz fuzz-ci soak
 

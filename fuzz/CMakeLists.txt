@@ -24,3 +24,6 @@ esplab_fuzz_target(evemu)
 target_link_libraries(fuzz_evemu PRIVATE esplab_input_evdev esplab_warnings)
 esplab_fuzz_target(mapping)
 target_link_libraries(fuzz_mapping PRIVATE esplab_input_evdev esplab_warnings)
+# Tune specs: the parser compiled alone (game/tune's library pulls in the simulation).
+esplab_fuzz_target(tune_spec ${CMAKE_SOURCE_DIR}/game/tune/spec.cpp)
+target_link_libraries(fuzz_tune_spec PRIVATE esplab_esp esplab_tracks esplab_warnings)

@@ -22,6 +22,7 @@ Outcome circuitCsv(std::string_view input);
 Outcome inputLog(std::string_view input);
 Outcome evemu(std::string_view input);    // fuzz/evemu_fuzz.cpp
 Outcome mapping(std::string_view input);  // fuzz/mapping_fuzz.cpp
+Outcome tuneSpec(std::string_view input); // fuzz/tune_spec_fuzz.cpp
 
 inline std::string_view text(const uint8_t* data, size_t size) {
   return {reinterpret_cast<const char*>(data), size};

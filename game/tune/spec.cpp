@@ -89,8 +89,8 @@ void checkTrack(const JsonReader& r, const std::string& key, const std::string& 
   if (is_file && std::filesystem::is_regular_file(track)) return;
   std::string list;
   for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
-  r.fail(key, is_file ? "track file '" + esplab::quoteForError(track) + "' does not exist"
-                      : "unknown track '" + esplab::quoteForError(track) + "' (built-in: " + list +
+  r.fail(key, is_file ? "track file " + esplab::quoteForError(track) + " does not exist"
+                      : "unknown track " + esplab::quoteForError(track) + " (built-in: " + list +
                             "; or a track .json / circuit .csv file)");
 }
 
@@ -101,7 +101,7 @@ const SpecCatalogue::Manoeuvre& readRuns(JsonReader& r, RunSet& runs, std::strin
   if (!r.has("manoeuvre")) r.fail("manoeuvre", "missing required key");
   const SpecCatalogue::Manoeuvre* m = catalogue.find(runs.manoeuvre);
   if (!m)
-    r.fail("manoeuvre", "unknown manoeuvre '" + esplab::quoteForError(runs.manoeuvre) + "' (one of: " +
+    r.fail("manoeuvre", "unknown manoeuvre " + esplab::quoteForError(runs.manoeuvre) + " (one of: " +
                             catalogue.names() + ")");
   runs.tracks = strings(r, "tracks", {""});
   for (std::size_t i = 0; i < runs.tracks.size(); ++i) checkTrack(r, keyAt("tracks", i), runs.tracks[i]);
@@ -138,7 +138,7 @@ const SpecCatalogue::Manoeuvre& readRuns(JsonReader& r, RunSet& runs, std::strin
     std::string list;
     for (const auto& n : m->metrics) list += (list.empty() ? "" : ", ") + n;
     for (const auto& n : m->limit_search_metrics) list += (list.empty() ? "" : ", ") + n;
-    r.fail("metric", "unknown metric '" + esplab::quoteForError(metric) + "' for '" + m->name + "' (one of: " + list + ")");
+    r.fail("metric", "unknown metric " + esplab::quoteForError(metric) + " for '" + m->name + "' (one of: " + list + ")");
   }
   if (limit_only && !runs.find_max_speed)
     r.fail("metric", "'" + metric + "' is measured by a limit search: set \"find_max_speed\": true");
@@ -172,7 +172,7 @@ StageSettings readStage(JsonReader& parent, const std::string& key, bool global)
   for (const AlgorithmInfo& x : algorithmList())
     if (x.global == global) list += (list.empty() ? "" : ", ") + std::string(x.name);
   if (!a || a->global != global)
-    r.fail("algorithm", "'" + esplab::quoteForError(s.algorithm) + "' is not a " + (global ? "global" : "local") +
+    r.fail("algorithm", esplab::quoteForError(s.algorithm) + " is not a " + (global ? "global" : "local") +
                             " derivative-free NLopt algorithm (one of: " + list + ")");
   r.integer("evaluations", s.evaluations, 1, kMaxEvaluations);
   if (!r.has("evaluations")) r.fail("evaluations", "missing required key");
@@ -200,14 +200,14 @@ TuneSpec parseTuneSpec(std::string_view text, const std::string& file, const Spe
   }
   r.string("car", spec.car);
   if (!spec.car.empty() && !std::filesystem::is_regular_file(spec.car))
-    r.fail("car", "car file '" + esplab::quoteForError(spec.car) + "' does not exist");
+    r.fail("car", "car file " + esplab::quoteForError(spec.car) + " does not exist");
 
   objects(r, "parameters", true, [&](JsonReader& p, std::size_t) {
     TuneParameter t;
     p.string("key", t.key);
     if (!p.has("key")) p.fail("key", "missing required key");
     const esp::ModeKey* k = esp::findModeKey(t.key);
-    if (!k) p.fail("key", "'" + esplab::quoteForError(t.key) + "' is not a key of the mode file (`esplab modes --json` shows them)");
+    if (!k) p.fail("key", esplab::quoteForError(t.key) + " is not a key of the mode file (`esplab modes --json` shows them)");
     if (!k->is_number) p.fail("key", "'" + t.key + "' is true/false: tune searches numbers only");
     for (const TuneParameter& other : spec.parameters)
       if (other.key == t.key) p.fail("key", "'" + t.key + "' is searched twice");

@@ -90,7 +90,7 @@ TEST(TuneSpec, BadSpecsNameTheKeyAndTheProblem) {
       {"local algorithm as global", replaced(kGood, "GN_CRS2_LM", "LN_BOBYQA"), "optimiser.global.algorithm",
        "not a global"},
       {"no budget", replaced(kGood, ", \"evaluations\": 10", ""), "optimiser.global.evaluations", "missing required key"},
-      {"no objective", replaced(kGood, "\"objective\"", "\"objectives\""), "objectives", "unknown key"},
+      {"no objective", replaced(kGood, "\"objective\"", "\"objectives\""), "objective", "missing required key"},
       {"constraint with both bounds",
        replaced(kGood, "\"optimiser\"",
                 "\"constraints\": [{\"manoeuvre\": \"accel\", \"metric\": \"spun\", \"max\": 0, \"min\": 0}], \"optimiser\""),
