@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <map>
 #include <mutex>
+#include <set>
 #include <thread>
 
 #include "common/load_error.h"
@@ -73,6 +74,12 @@ std::vector<std::size_t> Evaluator::addRuns(const RunSet& set, const std::string
           indices.push_back(i);
         }
   return indices;
+}
+
+std::size_t Evaluator::runsPerEvaluation() const {
+  std::set<std::string> labels;
+  for (const RunSpec& r : runs_) labels.insert(r.label);
+  return labels.size();
 }
 
 esp::ModeSettings Evaluator::candidateMode(const std::vector<double>& values) const {

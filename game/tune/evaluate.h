@@ -70,7 +70,8 @@ class Evaluator {
   // The validation terms for a candidate (values empty: the base mode).
   bool validate(const std::vector<double>& values, Evaluation& out, const std::atomic<bool>* stop = nullptr);
 
-  std::size_t runsPerEvaluation() const { return runs_.size(); }
+  // Simulations per evaluation (a run both a term and a constraint measure counts once) [-].
+  std::size_t runsPerEvaluation() const;
 
  private:
   struct RunSpec {

@@ -92,4 +92,10 @@ TEST(FuzzRegressions, MappingInputsLoadOrAreRejected) {
   EXPECT_GE(rejected, 1);  // the seed unknown-axis-name.json takes the rejection path
 }
 
+TEST(FuzzRegressions, TuneSpecInputsLoadOrAreRejected) {
+  int rejected = 0;
+  EXPECT_GE(runAll("tune_spec", fuzz::tuneSpec, &rejected), 4);  // the specs of data/tune
+  EXPECT_GE(rejected, 0);
+}
+
 }  // namespace
