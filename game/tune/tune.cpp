@@ -75,7 +75,7 @@ struct Tuner {
   std::string journal_path;
   std::vector<Evaluation> cached;      // from the journal of an interrupted tune
   std::deque<Evaluation> done;         // this tune's evaluations, in order
-  std::map<std::vector<double>, int> seen;  // unit point -> index in done (this stage's memo)
+  std::map<std::vector<double>, int> seen;  // unit point -> index in done (asked again: not rerun)
   int replayed = 0;
   int ran_here = 0;
   double ran_here_wall_s = 0;
@@ -222,8 +222,7 @@ struct Tuner {
     stage = name;
     algorithm = s.algorithm;
     stage_budget = budget;
-    stage_count = 0;
-    seen.clear();
+    stage_count = 0;  // `seen` carries over: the local stage's start is the global best, not run again
     const AlgorithmInfo* info = findAlgorithm(s.algorithm);
     native_constraints = info && info->constraints && !spec.constraints.empty();
     std::vector<double> lo(n, 0.0), hi(n, 1.0), step(n, s.initial_step);

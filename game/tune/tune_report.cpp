@@ -71,41 +71,42 @@ void plots(const TuneReportInput& in, const std::string& dir) {
   conv.title = "Convergence: " + in.spec.name;
   conv.x_label = "evaluation";
   conv.y_label = "objective (penalised)";
-  PlotPoints all{"evaluation", {}, {}, 9}, failed{"infeasible", {}, {}, 2};
+  PlotPoints all{"feasible", {}, {}, 9}, failed{"infeasible (drawn at the worst feasible)", {}, {}, 2};
   PlotLine best{"best so far", {}, {}, 1, 2.0};
   double best_v = HUGE_VAL;
-  // Failed candidates sit at the fixed failure value: drawn, but kept from stretching the axis.
-  double worst_working = -HUGE_VAL;
+  // Infeasible candidates (penalised, or at the fixed failure value) would stretch the axis
+  // far above everything that matters: they are drawn on a ceiling row at the worst feasible value.
+  double ceiling = -HUGE_VAL;
   for (const Evaluation& e : in.evaluations)
-    if (e.failure.empty() && (e.stage == "global" || e.stage == "local")) worst_working = std::max(worst_working, e.penalised);
+    if (e.feasible && (e.stage == "global" || e.stage == "local")) ceiling = std::max(ceiling, e.penalised);
   for (const Evaluation& e : in.evaluations) {
     if (e.stage != "global" && e.stage != "local") continue;
-    const double y = e.failure.empty() ? e.penalised : worst_working;
+    const double y = e.feasible || !std::isfinite(ceiling) ? e.penalised : ceiling;
     (e.feasible ? all : failed).x.push_back(e.index);
     (e.feasible ? all : failed).y.push_back(y);
-    if (e.feasible || best_v == HUGE_VAL) best_v = std::min(best_v, e.penalised);
+    if (e.feasible) best_v = std::min(best_v, e.penalised);
     if (std::isfinite(best_v)) {
       best.x.push_back(e.index);
       best.y.push_back(best_v);
     }
   }
-  if (best.x.empty()) return;
-  conv.lines.push_back(best);
+  if (all.x.empty() && failed.x.empty()) return;
+  if (!best.x.empty()) conv.lines.push_back(best);
   conv.points.push_back(all);
   if (!failed.x.empty()) conv.points.push_back(failed);
   writePlot(conv, (fs::path(dir) / "plots" / "convergence").string());
 
   Plot sens;
-  sens.title = "Sensitivity: objective against each parameter (working candidates)";
+  sens.title = "Sensitivity: objective against each parameter (feasible candidates)";
   sens.x_label = "position in the search range (0 = min, 1 = max; log where the spec says)";
-  sens.y_label = "objective (penalised)";
+  sens.y_label = "objective";
   for (std::size_t p = 0; p < in.spec.parameters.size(); ++p) {
     PlotPoints pts{in.spec.parameters[p].key, {}, {}, int(p % 14) + 2};
     for (const Evaluation& e : in.evaluations)
-      if (e.failure.empty() && e.unit_point.size() == in.spec.parameters.size() &&
+      if (e.feasible && e.unit_point.size() == in.spec.parameters.size() &&
           (e.stage == "global" || e.stage == "local")) {
         pts.x.push_back(e.unit_point[p]);
-        pts.y.push_back(e.penalised);
+        pts.y.push_back(e.objective);
       }
     sens.points.push_back(pts);
   }
