@@ -41,7 +41,8 @@ void addTuneCommand(CLI::App& app, int& exit_code) {
       throw std::invalid_argument("tune needs a spec file (data/tune/*.json) or --resume DIR");
     }
     const std::string text = esplab::readTextFile(path);
-    const tune::TuneSpec spec = tune::parseTuneSpec(text, path, tune::registryCatalogue());
+    tune::TuneSpec spec = tune::parseTuneSpec(text, path, tune::registryCatalogue());
+    if (settings.resume) tune::restoreSpecIdentity(spec, settings.out_dir);
     StopSignals signals;
     const tune::TuneSummary summary = tune::runTune(spec, text, settings, std::cerr, &g_stop);
     if (summary.interrupted) {

@@ -261,6 +261,15 @@ std::string nowStamp() {
 
 std::string tuneSpecPath(const std::string& out_dir) { return (fs::path(out_dir) / "spec.json").string(); }
 
+void restoreSpecIdentity(TuneSpec& spec, const std::string& out_dir) {
+  const fs::path path = fs::path(out_dir) / "tune.json";
+  std::ifstream in(path);
+  const json j = json::parse(in, nullptr, false);
+  if (j.is_discarded() || !j.contains("spec_name")) return;
+  spec.name = j.value("spec_name", spec.name);
+  spec.file = j.value("spec_file", spec.file);
+}
+
 TuneSummary runTune(const TuneSpec& spec, const std::string& spec_text, const TuneSettings& settings, std::ostream& err,
                     const std::atomic<bool>* stop) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -291,6 +300,9 @@ TuneSummary runTune(const TuneSpec& spec, const std::string& spec_text, const Tu
   } else {
     esplab::writeFileAtomic(tuneSpecPath(summary.out_dir), spec_text);
     esplab::writeFileAtomic(journal_path, "");
+    // What a resume needs beside the spec text: the name the outputs carry.
+    esplab::writeFileAtomic((fs::path(summary.out_dir) / "tune.json").string(),
+                            json({{"spec_file", spec.file}, {"spec_name", spec.name}, {"status", "running"}}).dump(2) + "\n");
   }
   if (settings.progress)
     err << "tune: " << spec.name << ": " << spec.parameters.size() << " parameters, "
@@ -349,6 +361,7 @@ TuneSummary runTune(const TuneSpec& spec, const std::string& spec_text, const Tu
 
   json tune;
   tune["spec_file"] = spec.file;
+  tune["spec_name"] = spec.name;
   tune["spec"] = json::parse(spec_text, nullptr, false);
   tune["written_at"] = nowStamp();
   tune["status"] = t.interrupted ? "interrupted" : t.wall_exhausted ? "wall budget spent" : "done";

@@ -50,5 +50,8 @@ TuneSummary runTune(const TuneSpec& spec, const std::string& spec_text, const Tu
 
 // The spec text a tune folder holds (for --resume): DIR/spec.json.
 std::string tuneSpecPath(const std::string& out_dir);
+// A resumed tune's spec is read from DIR/spec.json: this gives it back the name and file of the
+// spec the tune was started with (from DIR/tune.json), so its outputs are named the same.
+void restoreSpecIdentity(TuneSpec& spec, const std::string& out_dir);
 
 }  // namespace game::tune

@@ -92,6 +92,7 @@ TEST(Tune, SameResultForAnyJobsAndFromAResumedJournal) {
   // maybe cut by a kill: resuming gives the uninterrupted tune's evaluations and result.
   fs::create_directories(resumed);
   fs::copy_file(one / "spec.json", resumed / "spec.json");
+  fs::copy_file(one / "tune.json", resumed / "tune.json");
   {
     std::ofstream j(resumed / "evaluations.jsonl");
     for (std::size_t i = 0; i < 5; ++i) j << la[i] << "\n";
