@@ -85,4 +85,24 @@ TEST(Registry, OptionsThatDoNotApplyAreRejected) {
   expectRejected(b, "--find-max-speed");
 }
 
+// result_metrics is what `esplab tune` may name: each must be written by a run of the manoeuvre.
+// The cheap ones are run here (a stop and a launch, about 0.2 s each); the others are covered by
+// the tune specs' baselines (benchmarks/tune_bench).
+TEST(Registry, ResultMetricsAreWhatARunWrites) {
+  game::TrackLibrary library;
+  for (const char* name : {"brake", "split-mu", "accel"}) {
+    const game::ManoeuvreInfo& m = game::findManoeuvre(name);
+    EXPECT_FALSE(m.result_metrics.empty()) << name;
+    game::RunSettings rs;
+    rs.manoeuvre = name;
+    rs.telemetry_hz = 0;
+    const game::RunResult r = game::runManoeuvre(rs, library);
+    ASSERT_TRUE(r.completed) << name << ": " << r.failure;
+    for (const std::string& k : m.result_metrics) {
+      ASSERT_TRUE(r.results.contains(k)) << name << ": " << k;
+      EXPECT_TRUE(r.results[k].is_number() || r.results[k].is_boolean()) << name << ": " << k;
+    }
+  }
+}
+
 }  // namespace
