@@ -24,6 +24,7 @@ esplab_module_tests(game/manoeuvres esplab_manoeuvres)
 esplab_module_tests(game/capture esplab_capture)
 esplab_module_tests(game/report esplab_report)
 esplab_module_tests(game/batch esplab_batch)
+esplab_module_tests(game/tune esplab_tune)
 esplab_module_tests(game/cli esplab_cli)
 esplab_module_tests(game/play esplab_play)
 # The play smoke test (tests/game/play/player_smoke_test.cpp) runs the built esplab under Xvfb.
@@ -41,7 +42,8 @@ add_executable(fuzz_regressions_tests fuzz/regressions_test.cpp
   ${CMAKE_SOURCE_DIR}/fuzz/car_fuzz.cpp ${CMAKE_SOURCE_DIR}/fuzz/mode_fuzz.cpp
   ${CMAKE_SOURCE_DIR}/fuzz/track_fuzz.cpp ${CMAKE_SOURCE_DIR}/fuzz/circuit_csv_fuzz.cpp
   ${CMAKE_SOURCE_DIR}/fuzz/input_log_fuzz.cpp ${CMAKE_SOURCE_DIR}/fuzz/evemu_fuzz.cpp
-  ${CMAKE_SOURCE_DIR}/fuzz/mapping_fuzz.cpp)
+  ${CMAKE_SOURCE_DIR}/fuzz/mapping_fuzz.cpp ${CMAKE_SOURCE_DIR}/fuzz/tune_spec_fuzz.cpp
+  ${CMAKE_SOURCE_DIR}/game/tune/spec.cpp)
 target_link_libraries(fuzz_regressions_tests PRIVATE esplab_sim esplab_input_evdev GTest::gtest_main esplab_warnings)
 target_compile_definitions(fuzz_regressions_tests PRIVATE ESPLAB_FUZZ_NO_MAIN
   ESPLAB_FUZZ_DIR="${CMAKE_SOURCE_DIR}/fuzz")
