@@ -28,6 +28,17 @@ using File = std::unique_ptr<FILE, FileCloser>;
 }
 void pngWarning(png_structp, png_const_charp) {}
 
+// libpng's own writer reports a short write as "Write Error"; this one names the system's reason
+// (a full disk says "No space left on device").
+void pngWrite(png_structp png, png_bytep data, png_size_t length) {
+  auto* f = static_cast<FILE*>(png_get_io_ptr(png));
+  if (std::fwrite(data, 1, length, f) != length) {
+    const std::string reason = std::string("cannot write: ") + std::strerror(errno);
+    png_error(png, reason.c_str());
+  }
+}
+void pngFlush(png_structp png) { std::fflush(static_cast<FILE*>(png_get_io_ptr(png))); }
+
 }  // namespace
 
 void writePng(const std::string& path, const Image& image, bool with_alpha) {
@@ -48,7 +59,7 @@ void writePng(const std::string& path, const Image& image, bool with_alpha) {
       throw RenderError(path + ": libpng could not allocate its structures");
     }
     try {
-      png_init_io(png, f.get());
+      png_set_write_fn(png, f.get(), pngWrite, pngFlush);
       // Fast filters and compression: frames are written at video rates.
       png_set_compression_level(png, 3);
       png_set_IHDR(png, info, png_uint_32(image.width), png_uint_32(image.height), 8,

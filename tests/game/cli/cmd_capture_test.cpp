@@ -81,3 +81,63 @@ TEST(CliCapture, AStillPastTheRunsEndExitsTwo) {
 }
 
 }  // namespace
+
+namespace {
+
+// A full disk (issue 11): a 120 kB tmpfs in a private mount namespace (unshare, no root needed)
+// fills a few frames into the capture. Exit 2 with the system's reason, every frame already
+// written is a whole PNG, and the MP4 is absent rather than half written (it is encoded under a
+// temporary name and renamed only once complete), with no temporary left behind.
+TEST(CliCapture, AFullDiskExitsTwoKeepingWholeFramesAndNoHalfVideo) {
+  namespace fs = std::filesystem;
+  const fs::path base = tempDir("disk_full");
+  const fs::path tiny = base / "tiny", copy = base / "copy";
+  fs::create_directories(tiny);
+  fs::create_directories(copy);
+  const Outcome probe = cli_test::shell("unshare -rm sh -c 'mount -t tmpfs -o size=4k tmpfs " +
+                                        tiny.string() + "'");
+  if (probe.code != 0)
+    GTEST_SKIP() << "cannot mount a tmpfs in a user namespace here: " << probe.output;
+  const fs::path out = tiny / "frames";
+  const Outcome o = cli_test::shell(
+      "unshare -rm sh -c 'mount -t tmpfs -o size=120k tmpfs " + tiny.string() + " && " +
+      cli_test::binary() + " " + kStop + "--fps 10 --to 4s --out " + out.string() + " --video " +
+      (tiny / "stop.mp4").string() + "; echo \"exit=$?\"; ls -a " + tiny.string() +
+      " | sed s/^/top:/; ls -a " + out.string() + " | grep -v \"^frame_\" | sed s/^/other:/; cp -r " +
+      out.string() + " " + copy.string() + "/'");
+  EXPECT_NE(o.output.find("exit=2"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("No space left on device"), std::string::npos) << o.output;
+  EXPECT_EQ(o.output.find("top:stop.mp4"), std::string::npos) << "a half-written MP4 was left\n" << o.output;
+  EXPECT_EQ(o.output.find(".part"), std::string::npos) << o.output;
+  EXPECT_EQ(o.output.find(".tmp"), std::string::npos) << o.output;
+  int frames = 0;
+  for (const auto& e : fs::directory_iterator(copy / "frames")) {
+    if (e.path().extension() != ".png") continue;
+    ++frames;
+    // A whole PNG starts with its signature and ends with the IEND chunk.
+    std::FILE* f = std::fopen(e.path().c_str(), "rb");
+    ASSERT_NE(f, nullptr);
+    unsigned char head[8] = {}, tail[8] = {};
+    ASSERT_EQ(std::fread(head, 1, 8, f), 8u);
+    std::fseek(f, -8, SEEK_END);
+    ASSERT_EQ(std::fread(tail, 1, 8, f), 8u);
+    std::fclose(f);
+    EXPECT_EQ(head[1], 'P');
+    EXPECT_EQ(std::string(reinterpret_cast<char*>(tail), 4), "IEND") << e.path();
+  }
+  EXPECT_GT(frames, 0) << "nothing was written before the disk filled";
+  EXPECT_LT(frames, 40) << "the disk never filled: the test would prove nothing";
+
+  // The video alone on a 60 kB disk: the encoder's temporary fills it; nothing is left.
+  const Outcome v = cli_test::shell(
+      "unshare -rm sh -c 'mount -t tmpfs -o size=60k tmpfs " + tiny.string() + " && " +
+      cli_test::binary() + " " + kStop + "--video " + (tiny / "stop.mp4").string() +
+      "; echo \"exit=$?\"; ls -a " + tiny.string() + " | sed s/^/top:/'");
+  EXPECT_NE(v.output.find("exit=2"), std::string::npos) << v.output;
+  EXPECT_NE(v.output.find("stop.mp4: cannot finish the MP4 (No space left on device)"),
+            std::string::npos) << v.output;
+  EXPECT_EQ(v.output.find("top:stop.mp4"), std::string::npos) << v.output;
+  EXPECT_EQ(v.output.find(".part"), std::string::npos) << v.output;
+}
+
+}  // namespace
