@@ -93,8 +93,12 @@ TEST(ShardCli, KilledShardResumesAndMergesToTheSameResults) {
   const fs::path base = cli_test::tempDir("shard_killed");
   const fs::path cut = base / "s1";
   const std::string shard1 = kMatrix + " --shard 1/2 --jobs 1 --no-lap-book ";
-  const Outcome killed = cli_test::shell("timeout -s KILL 0.6 " + cli_test::binary() + " " + shard1 + "--out " +
-                                         cut.string());
+  // Killed as soon as its first run marker exists: mid-batch on any machine, however loaded
+  // (a fixed timeout let a fast machine finish the shard first).
+  const Outcome killed = cli_test::shell(
+      "sh -c '" + cli_test::binary() + " " + shard1 + "--out " + cut.string() + " & pid=$!; " +
+      "until ls " + cut.string() + "/runs/*.json >/dev/null 2>&1; do " +
+      "kill -0 $pid 2>/dev/null || break; sleep 0.01; done; kill -9 $pid; wait $pid; echo code=$?'");
   const bool started = fs::exists(cut);
   const Outcome resumed = esplab(shard1 + (started ? "--resume " : "--out ") + cut.string());
   ASSERT_EQ(resumed.code, 0) << resumed.output;
@@ -104,7 +108,8 @@ TEST(ShardCli, KilledShardResumesAndMergesToTheSameResults) {
   const Outcome whole = esplab(kMatrix + " --jobs 2 --no-lap-book --out " + (base / "whole").string());
   ASSERT_EQ(whole.code, 0) << whole.output;
   EXPECT_EQ(slurp(base / "m" / "results.json"), slurp(base / "whole" / "results.json"));
-  EXPECT_EQ(killed.code, 137) << "the shard finished before the kill: the test proved little";
+  EXPECT_NE(killed.output.find("code=137"), std::string::npos)
+      << "the shard finished before the kill: the test proved little\n" << killed.output;
 }
 
 TEST(ShardCli, MalformedShardExitsTwoWithOneLine) {
