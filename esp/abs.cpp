@@ -35,7 +35,10 @@ void Abs::stepWheel(WheelState& w, double request, double slip, double rim_accel
   };
   // The pressure where the wheel starts to run away is this surface's lock-up pressure: learnt
   // each cycle, it sets the re-apply level and the rates of the next one.
-  auto learn = [&] { w.lock_pressure = std::max(0.02, std::min(w.modelled, request)); };
+  auto learn = [&] {
+    w.lock_pressure = std::max(0.02, std::min(w.modelled, request));
+    w.learnt = true;
+  };
   w.phase_time_s += dt;
 
   switch (w.phase) {
@@ -46,9 +49,10 @@ void Abs::stepWheel(WheelState& w, double request, double slip, double rim_accel
         w.command = std::min(w.modelled, request);  // from the pressure the wheel has now
         w.satisfied_s = 0;
         enter(AbsPhase::kDecrease);
-      } else if (decel > s.wheel_decel_threshold_mps2 && slip > 0.02) {
+      } else if (decel > s.wheel_decel_threshold_mps2 && slip > 0.5 * s.slip_release) {
         // Not yet a lock-up: hold and watch; the pressure reached is no lock-up pressure.
         w.lock_pressure = request;
+        w.learnt = false;
         w.command = std::min(w.modelled, request);
         w.satisfied_s = 0;
         w.recovering = false;
@@ -62,7 +66,9 @@ void Abs::stepWheel(WheelState& w, double request, double slip, double rim_accel
         if (slip > s.slip_release) {
           enter(AbsPhase::kDecrease);
         } else if (decel < s.wheel_decel_threshold_mps2) {
-          enter(AbsPhase::kIncrease);  // fast up to a share of the lock-up pressure, then steps
+          // Fast up to a share of the lock-up pressure, then steps; before the first lock-up
+          // there is no learnt pressure to go fast to, so straight to the steps.
+          enter(w.learnt ? AbsPhase::kIncrease : AbsPhase::kSlowReapply);
         }
       } else {
         // Phase 4: the wheel spins back up (+a); hold until it has.
@@ -97,15 +103,23 @@ void Abs::stepWheel(WheelState& w, double request, double slip, double rim_accel
       if (slip > s.slip_release) {
         learn();
         enter(AbsPhase::kDecrease);
-      } else if (w.command >= s.fast_rise_fraction * w.lock_pressure - 1e-12) {
+      } else if (decel > s.wheel_decel_threshold_mps2 ||
+                 w.command >= s.fast_rise_fraction * w.lock_pressure - 1e-12) {
+        // Reached the share, or the wheel dives already (-a): the steps take over and hold.
         enter(AbsPhase::kSlowReapply);
       }
       break;
     case AbsPhase::kSlowReapply:
       // Phase 7: stepped build-up towards and past the lock-up pressure until the wheel dives
-      // again (-a), then straight to the release (phase 8).
-      w.command += s.pressure_slow_rise_per_s * w.lock_pressure * dt;
-      if (slip > s.slip_release || (decel > s.wheel_decel_threshold_mps2 && slip > 0.5 * s.slip_release)) {
+      // again (-a) near the slip threshold, then straight to the release (phase 8). A dive well
+      // below the threshold (this tyre's force curve is flat around its peak) only pauses the
+      // build-up: releasing there would leave the wheel short of its peak.
+      {
+        const bool diving = decel > s.wheel_decel_threshold_mps2;
+        if (!diving) w.command += s.pressure_slow_rise_per_s * w.lock_pressure * dt;
+      }
+      if (slip > s.slip_release ||
+          (decel > s.wheel_decel_threshold_mps2 && slip > s.dive_release_share * s.slip_release)) {
         learn();
         enter(AbsPhase::kDecrease);
       } else if (w.command >= request) {
@@ -128,6 +142,7 @@ void Abs::update(const std::array<double, 4>& request, const VehicleEstimate& es
       w.phase = AbsPhase::kInactive;
       w.command = req;
       w.satisfied_s = 0;
+      w.learnt = false;
     } else {
       stepWheel(w, req, -est.wheel_slip[i], est.wheel_accel_mps2[i], est.mu, dt);
     }
@@ -160,10 +175,18 @@ void Abs::update(const std::array<double, 4>& request, const VehicleEstimate& es
     }
   }
 
-  // The pressure model follows what is actually sent to the valves.
+  // Valve timing: the phase law above sets a wheel pressure; the valves are driven so the
+  // modelled pressure (first-order hydraulic lag, exact for a command held over the ECU period)
+  // reaches it by the next ECU tick, as the inlet/outlet valve pulse widths of a production
+  // unit do. A wheel the ABS leaves alone gets the request itself.
+  const double k = settings_.hydraulic_lag_s > 0 ? 1 - std::exp(-dt / settings_.hydraulic_lag_s) : 1.0;
   for (int i = 0; i < 4; ++i) {
-    const double k = dt / (settings_.hydraulic_lag_s + dt);
-    wheels_[i].modelled += k * (output_[i] - wheels_[i].modelled);
+    WheelState& w = wheels_[i];
+    if (active_[i]) {
+      const double req = std::clamp(request[i], 0.0, 1.0);
+      output_[i] = std::clamp(w.modelled + (output_[i] - w.modelled) / k, 0.0, req);
+    }
+    w.modelled += k * (output_[i] - w.modelled);
   }
 }
 

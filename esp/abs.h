@@ -42,6 +42,8 @@ class Abs {
   bool active(int wheel) const { return active_[wheel]; }
   bool anyActive() const { return active_[0] || active_[1] || active_[2] || active_[3]; }
   AbsPhase phase(int wheel) const { return wheels_[wheel].phase; }
+  // The ECU's model of the wheel's brake pressure [0, 1] (what the valve timing aims at).
+  double modelledPressure(int wheel) const { return wheels_[wheel].modelled; }
 
  private:
   struct WheelState {
@@ -52,6 +54,7 @@ class Abs {
     double phase_time_s = 0;   // time in the current phase [s]
     double satisfied_s = 0;    // time at full request without slip [s]
     bool recovering = false;   // hold after a release (+a phase) rather than before (-a phase)
+    bool learnt = false;       // a lock-up pressure has been learnt in this control cycle
   };
   void stepWheel(WheelState& w, double request, double braking_slip, double rim_accel, double mu,
                  double dt) const;

@@ -80,8 +80,12 @@ void Estimator::updateSpeed(const SensorFrame& m, double dt, const Context& cont
   } else {
     // v_x' = a_x + psi' v_y: in a slide the accelerometer reads the yaw rate turning the lateral
     // velocity, not a change of v_x.
+    // Braking, the body pitch adds g sin(pitch) to the accelerometer's reading (calibrated share).
+    const double long_accel =
+        braking && m.long_accel_mps2 < 0 ? m.long_accel_mps2 / (1 + settings_.accel_pitch_ratio)
+                                         : m.long_accel_mps2;
     const double vx_rate =
-        m.long_accel_mps2 + est_.yaw_rate_radps * est_.speed_mps * std::tan(est_.beta_rad);
+        long_accel + est_.yaw_rate_radps * est_.speed_mps * std::tan(est_.beta_rad);
     const double predicted = est_.speed_mps + vx_rate * dt;
     double candidate, lo, hi;
     if (braking) {

@@ -67,6 +67,7 @@ void visitFields(ModeSettings& m, V& v) {
     g.number("mu_tracking_tau_s", e.mu_tracking_tau_s, 1, 0.005, 5);
     g.number("speed_slope_margin_mps2", e.speed_slope_margin_mps2, 1, 0, 5);
     g.number("beta_leak_tau_s", e.beta_leak_tau_s, 1, 0.05, 100);
+    g.number("accel_pitch_ratio", e.accel_pitch_ratio, 1, 0, 0.2);
   });
   v.group("abs", [&](V& g) {
     AbsSettings& a = m.abs;
@@ -84,6 +85,7 @@ void visitFields(ModeSettings& m, V& v) {
     g.number("min_speed_mps", a.min_speed_mps, 1, 0, 20);
     g.number("exit_time_s", a.exit_time_s, 1, 0, 5);
     g.number("max_decrease_time_s", a.max_decrease_time_s, 1, 0.01, 2);
+    g.number("dive_release_share_ratio", a.dive_release_share, 1, 0, 1);
     g.flag("rear_select_low", a.rear_select_low);
     g.flag("yaw_moment_buildup_delay", a.yaw_moment_buildup_delay);
     g.number("yaw_buildup_offset_ratio", a.yaw_buildup_offset, 1, 0, 1);

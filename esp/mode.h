@@ -23,6 +23,11 @@ struct EstimatorSettings {
   double speed_slope_margin_mps2 = 0.02;  // under ABS the speed reference may fall this much
                                           // faster than the measured deceleration [m/s^2], 0..5
   double beta_leak_tau_s = 1.0;           // pull of the beta integrator to 0 in linear driving [s]
+  // Braking pitches the body nose-down, so the accelerometer also reads g sin(pitch): it shows
+  // (1 + this) times the true deceleration (a calibration of the car: 997 Carrera S 0.035,
+  // about 2 deg of pitch per g, measured at 0.95 g). The braking speed reference divides it out
+  // [-], 0..0.2.
+  double accel_pitch_ratio = 0.035;
 };
 
 struct AbsSettings {
@@ -30,17 +35,19 @@ struct AbsSettings {
   double slip_release = 0.14;              // braking slip that starts a pressure decrease, on dry (scaled by mu_est^0.4) [-]
   double slip_reapply = 0.07;              // slip below which pressure is re-applied [-]
   double wheel_decel_threshold_mps2 = 16;  // rim deceleration that stops the rise [m/s^2]
-  double wheel_accel_threshold_mps2 = 3;   // rim re-acceleration that ends the decrease [m/s^2]
+  double wheel_accel_threshold_mps2 = 0.5; // rim re-acceleration that ends the decrease [m/s^2], 0..200
   // Pressure rates are shares of the last lock-up pressure per second, so a cycle scales with mu.
   double pressure_drop_per_s = 4;        // decrease phase [1/s]
   double pressure_fast_rise_per_s = 6;   // increase up to fast_rise_fraction of lock-up [1/s]
-  double pressure_slow_rise_per_s = 3;   // slow re-apply above it [1/s]
-  double fast_rise_fraction = 0.75;      // fast re-apply up to this share of the learnt lock-up pressure [-], 0..1
+  double pressure_slow_rise_per_s = 1.5; // slow re-apply above it [1/s]
+  double fast_rise_fraction = 0.95;      // fast re-apply up to this share of the learnt lock-up pressure [-], 0..1
   double hold_time_s = 0.03;             // hold phase before probing with a slow rise [s]
-  double hydraulic_lag_s = 0.03;         // pressure model: command to wheel pressure lag [s]
+  double hydraulic_lag_s = 0.04;         // pressure model: command to wheel pressure lag (the car's brake_lag_s) [s], 0..0.5
   double min_speed_mps = 1.5;            // below this the wheels may lock (standstill) [m/s]
   double exit_time_s = 0.3;              // full request without slip this long ends control [s]
   double max_decrease_time_s = 0.15;     // after this a wheel that no longer dives is re-applied [s]
+  double dive_release_share = 0.9;       // a rim deceleration past -a releases only above this share
+                                         // of the release slip; below it the rise pauses [-], 0..1
   bool rear_select_low = true;           // rear axle takes the lower of its two pressures
   bool yaw_moment_buildup_delay = true;  // split mu: limit the high-mu front wheel's rise
   double yaw_buildup_offset = 0.1;       // its initial margin above the low-mu wheel [-], 0..1
