@@ -13,6 +13,7 @@ void Abs::setSettings(const AbsSettings& settings) {
 void Abs::reset() {
   wheels_ = {};
   output_ = {};
+  target_ = {};
   active_ = {};
   buildup_margin_ = {};
 }
@@ -182,6 +183,7 @@ void Abs::update(const std::array<double, 4>& request, const VehicleEstimate& es
   const double k = settings_.hydraulic_lag_s > 0 ? 1 - std::exp(-dt / settings_.hydraulic_lag_s) : 1.0;
   for (int i = 0; i < 4; ++i) {
     WheelState& w = wheels_[i];
+    target_[i] = output_[i];
     if (active_[i]) {
       const double req = std::clamp(request[i], 0.0, 1.0);
       output_[i] = std::clamp(w.modelled + (output_[i] - w.modelled) / k, 0.0, req);

@@ -42,6 +42,9 @@ class Abs {
   bool active(int wheel) const { return active_[wheel]; }
   bool anyActive() const { return active_[0] || active_[1] || active_[2] || active_[3]; }
   AbsPhase phase(int wheel) const { return wheels_[wheel].phase; }
+  // Wheel pressure the phase law asks for, after select-low and the yaw-moment build-up [0, 1];
+  // pressure() is the valve command that brings the modelled pressure there.
+  double targetPressure(int wheel) const { return target_[wheel]; }
   // The ECU's model of the wheel's brake pressure [0, 1] (what the valve timing aims at).
   double modelledPressure(int wheel) const { return wheels_[wheel].modelled; }
 
@@ -62,6 +65,7 @@ class Abs {
   AbsSettings settings_;
   std::array<WheelState, 4> wheels_{};
   std::array<double, 4> output_{};
+  std::array<double, 4> target_{};
   std::array<bool, 4> active_{};
   std::array<double, 2> buildup_margin_{};  // yaw-moment build-up margin per front wheel
 };

@@ -33,7 +33,7 @@ struct EstimatorSettings {
 struct AbsSettings {
   bool enabled = true;                     // ABS on this mode
   double slip_release = 0.14;              // braking slip that starts a pressure decrease, on dry (scaled by mu_est^0.4) [-]
-  double slip_reapply = 0.07;              // slip below which pressure is re-applied [-]
+  double slip_reapply = 0.12;              // slip below which pressure is re-applied, on dry (scaled as slip_release) [-]
   double wheel_decel_threshold_mps2 = 16;  // rim deceleration that stops the rise [m/s^2]
   double wheel_accel_threshold_mps2 = 0.5; // rim re-acceleration that ends the decrease [m/s^2], 0..200
   // Pressure rates are shares of the last lock-up pressure per second, so a cycle scales with mu.

@@ -3,12 +3,14 @@
 // gear is held (N, 2nd, 4th: the thesis compares the engine's drag on the rear wheels).
 #include <algorithm>
 #include <array>
+#include <memory>
 #include <string>
 #include <cmath>
 
 #include "common/units.h"
 #include "game/manoeuvres/manoeuvre_parts.h"
 #include "game/sim/angles.h"
+#include "physics/tire.h"
 
 namespace game {
 namespace {
@@ -19,11 +21,28 @@ constexpr double kRetardationFilter_s = 0.05;  // a data logger's low-pass of th
 // ABS metrics (ground truth, telemetry only): measured while the car is faster than this, the
 // speed range where an ABS regulates (it lets the wheels lock at walking pace) [m/s].
 constexpr double kAbsWindowSpeed_mps = 3.0;
-constexpr double kSlipBandLow = 0.05, kSlipBandHigh = 0.25;  // braking-slip band around the peak [-]
+// Braking-slip band around each tyre's own peak slip κ_peak (the slip of its largest braking
+// force at the axle's static load on the surface under it): 0.4..2 κ_peak. This tyre peaks at
+// κ ≈ 0.128 on μ 1.0, so the band is the familiar 5-25 % there; on ice it peaks at ≈ 5 %, where
+// a fixed 5-25 % band would call the best slip "outside" [-].
+constexpr double kSlipBandLowShare = 0.4, kSlipBandHighShare = 2.0;
 constexpr double kLockSlip = 0.95;         // a wheel this close to full lock counts as locked [-]
 // Pressure rise and fall that make one ABS cycle: 10 % of the cycle's peak pressure, at least
 // 0.5 % of full pressure (on ice the lock-up pressure is a few per cent of full) [-].
 constexpr double kCycleShare = 0.1, kCycleFloor = 0.005;
+
+// Slip of the tyre's largest braking force at load fz_n on a surface of peak μ `mu` [-].
+double peakSlip(const physics::TireModel& tire, double fz_n, double mu) {
+  double best_kappa = 0, best_fx = 0;
+  for (double kappa = 0.002; kappa < 0.6; kappa += 0.0005) {
+    const double fx = std::abs(tire.forces(-kappa, 0, fz_n, mu).fx_n);
+    if (fx > best_fx) {
+      best_fx = fx;
+      best_kappa = kappa;
+    }
+  }
+  return best_kappa;
+}
 
 class Stop : public Manoeuvre {
  public:
@@ -40,6 +59,11 @@ class Stop : public Manoeuvre {
     s.start = frame_.pose(startLineS_m(*c.track) - kRunIn_m);
     s.initial_speed_mps = units::kmhToMps(speed_kmh_);
     s.initial_gear = gear_;
+    for (size_t k = 0; k < 4; ++k) {
+      const bool front = k < 2;
+      tires_[k] = std::make_unique<physics::TireModel>(physics::makeAxleTire(c.car, front));
+      static_load_n_[k] = physics::staticCornerLoad(c.car, front);
+    }
     x0_ = s.start.x_m;
     y0_ = s.start.y_m;
     yaw0_ = s.start.heading_rad;
@@ -81,7 +105,13 @@ class Stop : public Manoeuvre {
       for (size_t k = 0; k < 4; ++k) {
         const auto& w = v.wheels[k];
         const double braking_slip = -w.slip_ratio;
-        if (braking_slip >= kSlipBandLow && braking_slip <= kSlipBandHigh) band_s_[k] += h;
+        if (w.mu > 0 && w.mu != peak_mu_[k]) {
+          peak_mu_[k] = w.mu;
+          peak_slip_[k] = peakSlip(*tires_[k], static_load_n_[k], w.mu);
+        }
+        if (braking_slip >= kSlipBandLowShare * peak_slip_[k] &&
+            braking_slip <= kSlipBandHighShare * peak_slip_[k])
+          band_s_[k] += h;
         const bool lock = w.locked || braking_slip >= kLockSlip;
         lock_run_s_[k] = lock ? lock_run_s_[k] + h : 0;
         max_lock_s_[k] = std::max(max_lock_s_[k], lock_run_s_[k]);
@@ -126,6 +156,9 @@ class Stop : public Manoeuvre {
       lock_max = std::max(lock_max, max_lock_s_[k]);
     }
     r.results["slip_band_fraction_min"] = band_min;
+    // The peak slips the band is built on (the last surface seen under each axle's left wheel).
+    r.results["peak_slip_front"] = peak_slip_[0];
+    r.results["peak_slip_rear"] = peak_slip_[2];
     r.results["abs_cycles_per_s_min"] = rate_min;
     r.results["max_lock_duration_s"] = lock_max;
     r.results["abs_window_s"] = window_s_;
@@ -148,6 +181,8 @@ class Stop : public Manoeuvre {
   double window_s_ = 0;
   std::array<double, 4> band_s_{}, lock_run_s_{}, max_lock_s_{}, peak_{}, trough_{};
   std::array<int, 4> cycles_{};
+  std::array<std::unique_ptr<physics::TireModel>, 4> tires_;  // each wheel's tyre (ground truth)
+  std::array<double, 4> static_load_n_{}, peak_mu_{}, peak_slip_{};
   std::array<bool, 4> rising_{true, true, true, true};
 };
 

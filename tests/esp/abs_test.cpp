@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <random>
 #include <string>
 
@@ -31,8 +32,8 @@ VehicleEstimate straight(double speed, double slip, double rim_accel) {
 struct StopResult {
   double mean_decel = 0;     // over the stop from 30 m/s to 5 m/s [m/s^2]
   double in_band_share = 0;  // share of ECU ticks with slip in [5 %, 35 %]
-  double min_command = 1;    // lowest ABS command while regulating
-  double max_command = 0;
+  double min_command = 1;    // lowest modelled wheel pressure while regulating (the valve
+  double max_command = 0;    // command itself may dip to 0 for a tick: valve timing)
   bool locked = false;     // the wheel stopped while the car still moved > 3 m/s
   bool reapplied = false;  // a decrease was followed by a rise
 };
@@ -58,8 +59,8 @@ StopResult quarterCarStop(const AbsSettings& settings, WheelPlant wheel) {
     abs.update({1, 1, 1, 1}, straight(v, slip, rim_accel), kEcuDt);
     command = abs.pressure();
     if (abs.active(0)) {
-      r.min_command = std::min(r.min_command, command[0]);
-      r.max_command = std::max(r.max_command, command[0]);
+      r.min_command = std::min(r.min_command, abs.modelledPressure(0));
+      r.max_command = std::max(r.max_command, abs.modelledPressure(0));
       if (abs.phase(0) == AbsPhase::kDecrease) seen_decrease = true;
       if (seen_decrease &&
           (abs.phase(0) == AbsPhase::kIncrease || abs.phase(0) == AbsPhase::kSlowReapply))
@@ -139,19 +140,22 @@ TEST(Abs, ReleasesADeceleratingWheelAndReappliesWhenItRecovers) {
   }
   EXPECT_TRUE(abs.active(0));
   EXPECT_EQ(abs.phase(0), AbsPhase::kDecrease);
-  const double released = abs.pressure()[0];
-  EXPECT_LT(released, 0.8 * 0.8);  // modelled pressure was ~0.75: clearly reduced
+  // The wheel pressure (the ECU's model; the valve command is its pulse timing) was ~0.75 at the
+  // release: clearly reduced, not emptied.
+  const double released = abs.modelledPressure(0);
+  EXPECT_LT(released, 0.8 * 0.8);
   EXPECT_GT(released, 0.0);
-  // The wheel spins back up, then rolls with small slip: pressure is re-applied to the request.
-  for (int i = 0; i < 4; ++i) abs.update({0.8, 0.8, 0.8, 0.8}, straight(20, -0.1, 30), kEcuDt);
+  // The wheel spins back up (+a) while its slip is still above the re-apply threshold (12 %):
+  // hold; then it rolls with small slip and the pressure is re-applied to the request.
+  for (int i = 0; i < 4; ++i) abs.update({0.8, 0.8, 0.8, 0.8}, straight(20, -0.13, 30), kEcuDt);
   EXPECT_EQ(abs.phase(0), AbsPhase::kHold);
-  double last = abs.pressure()[0];
+  double last = abs.modelledPressure(0);
   bool rose = false;
   for (int i = 0; i < 400; ++i) {
     abs.update({0.8, 0.8, 0.8, 0.8}, straight(20, -0.02, -9), kEcuDt);
-    rose = rose || abs.pressure()[0] > last;
-    EXPECT_GE(abs.pressure()[0], last);  // monotonic re-apply, no new release
-    last = abs.pressure()[0];
+    rose = rose || abs.modelledPressure(0) > last;
+    EXPECT_GE(abs.modelledPressure(0), last - 1e-12);  // monotonic re-apply, no new release
+    last = abs.modelledPressure(0);
   }
   EXPECT_TRUE(rose);
   EXPECT_DOUBLE_EQ(abs.pressure()[0], 0.8);
@@ -188,7 +192,8 @@ TEST(Abs, RearSelectLowGivesBothRearWheelsTheLowerPressure) {
   for (int i = 0; i < 6; ++i) abs.update({1, 1, 1, 1}, e, kEcuDt);
   EXPECT_TRUE(abs.active(esp::kRearLeft));
   EXPECT_TRUE(abs.active(esp::kRearRight));
-  EXPECT_LT(abs.pressure()[esp::kRearLeft], 0.9);
+  EXPECT_LT(abs.targetPressure(esp::kRearLeft), 0.9);
+  EXPECT_DOUBLE_EQ(abs.targetPressure(esp::kRearRight), abs.targetPressure(esp::kRearLeft));
   EXPECT_DOUBLE_EQ(abs.pressure()[esp::kRearRight], abs.pressure()[esp::kRearLeft]);
 
   AbsSettings independent;
@@ -211,16 +216,18 @@ TEST(Abs, YawMomentBuildUpDelayLimitsTheHighMuFrontWheelOnSplitMu) {
   e.wheel_slip[esp::kFrontLeft] = -0.5;
   e.wheel_accel_mps2[esp::kFrontLeft] = -50;
   abs.update({1, 1, 1, 1}, e, kEcuDt);
-  const double low = abs.pressure()[esp::kFrontLeft];
+  // The build-up acts on the wheel pressures the law asks for (targetPressure); the valve
+  // commands (pressure()) are their pulse timing.
+  const double low = abs.targetPressure(esp::kFrontLeft);
   EXPECT_TRUE(abs.active(esp::kFrontRight));
-  EXPECT_NEAR(abs.pressure()[esp::kFrontRight], low + s.yaw_buildup_offset, 1e-9);
+  EXPECT_NEAR(abs.targetPressure(esp::kFrontRight), low + s.yaw_buildup_offset, 1e-9);
   // Hold the low wheel's pressure (wheel recovering) and watch the margin grow at 0.6 /s.
   e.wheel_slip[esp::kFrontLeft] = -0.12;
   e.wheel_accel_mps2[esp::kFrontLeft] = 10;
   for (int i = 0; i < 25; ++i) abs.update({1, 1, 1, 1}, e, kEcuDt);  // 0.125 s
-  const double margin = abs.pressure()[esp::kFrontRight] - abs.pressure()[esp::kFrontLeft];
+  const double margin = abs.targetPressure(esp::kFrontRight) - abs.targetPressure(esp::kFrontLeft);
   EXPECT_NEAR(margin, s.yaw_buildup_offset + 0.125 * s.yaw_buildup_rate_per_s, 1e-6);
-  EXPECT_LT(abs.pressure()[esp::kFrontRight], 1.0);  // still limited below the request
+  EXPECT_LT(abs.targetPressure(esp::kFrontRight), 1.0);  // still limited below the request
 
   s.yaw_moment_buildup_delay = false;
   Abs plain(s);
@@ -230,6 +237,26 @@ TEST(Abs, YawMomentBuildUpDelayLimitsTheHighMuFrontWheelOnSplitMu) {
   e.wheel_accel_mps2[esp::kFrontLeft] = -50;
   plain.update({1, 1, 1, 1}, e, kEcuDt);
   EXPECT_DOUBLE_EQ(plain.pressure()[esp::kFrontRight], 1.0);
+}
+
+// Valve timing: the ECU drives its first-order pressure model (hydraulic_lag_s, exact for a
+// command held over the ECU period) to the phase law's pressure by the next ECU tick, so a release
+// takes one ECU period instead of a few hydraulic time constants; the command stays in [0, request].
+TEST(Abs, ValveTimingBringsTheModelledPressureToTheTargetInOneEcuPeriod) {
+  Abs abs(AbsSettings{});
+  for (int i = 0; i < 100; ++i) abs.update({1, 1, 1, 1}, straight(25, -0.02, -9), kEcuDt);
+  EXPECT_NEAR(abs.modelledPressure(0), 1.0, 1e-5);  // 0.5 s (12.5 lags) of full request
+  // A wheel running away: held at once, released from the next tick on. The command dips below
+  // the target so the model lands on it.
+  abs.update({1, 1, 1, 1}, straight(25, -0.4, -60), kEcuDt);
+  abs.update({1, 1, 1, 1}, straight(25, -0.4, -60), kEcuDt);
+  ASSERT_EQ(abs.phase(0), AbsPhase::kDecrease);
+  const double target = abs.targetPressure(0);
+  EXPECT_LT(abs.pressure()[0], target);
+  EXPECT_GE(abs.pressure()[0], 0.0);
+  const double k = 1 - std::exp(-kEcuDt / AbsSettings{}.hydraulic_lag_s);
+  const double reached = abs.modelledPressure(0);
+  EXPECT_NEAR(reached, abs.pressure()[0] == 0.0 ? 1.0 - k : target, 1e-9);
 }
 
 TEST(Abs, StandsBackBelowMinimumSpeedAndWhenDisabled) {

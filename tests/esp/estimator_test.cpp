@@ -34,7 +34,9 @@ void rollingWheels(SensorFrame& f, const VehicleParams& p, double vx, double yaw
 // alone lies by more than 3 %, the estimate must not.
 TEST(Estimator, SpeedStaysWithinThreePercentThroughAFourWheelAbsStop) {
   const VehicleParams p;
-  esp::Controller controller(p, esp::loadMode("abs"));
+  const esp::ModeSettings mode = esp::loadMode("abs");
+  const double kPitchRatio = mode.estimator.accel_pitch_ratio;
+  esp::Controller controller(p, mode);
   esp_test::StraightLineCar car(30, p);
   SensorFrame f;
   f.gear = 0;
@@ -44,7 +46,10 @@ TEST(Estimator, SpeedStaysWithinThreePercentThroughAFourWheelAbsStop) {
   std::uint64_t last_ecu = 0;
   for (int tick = 0; car.v > 0.5 && tick < 10000; ++tick) {
     f.time_s = tick * 1e-3;
-    f.long_accel_mps2 = accel;
+    // The body pitches nose-down under braking like the real car's, so the accelerometer also
+    // reads g sin(pitch): 3.5 % more than the deceleration (the car's calibration in the mode,
+    // estimator.accel_pitch_ratio; measured on the 997 model at 0.95 g).
+    f.long_accel_mps2 = accel * (1 + kPitchRatio);
     for (int i = 0; i < 4; ++i) f.wheel_speed_radps[i] = car.wheels[i].omega;
     const esp::ActuatorDemand& d = controller.update(f);
     const esp::Telemetry& t = controller.telemetry();

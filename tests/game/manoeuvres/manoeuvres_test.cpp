@@ -5,6 +5,7 @@
 #include "game/manoeuvres/track_library.h"
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 
@@ -57,24 +58,30 @@ TEST(Manoeuvres, AbsStopsWithinTenPercentOfThePhysicalLimitOnSnow) {
   EXPECT_LT(double(abs.results["wheel_lock_time_s"]), 0.5);
 }
 
-// Issue 14: the ABS metrics of the brake runs come from a simulation that ran (game/manoeuvres/
-// brake.cpp, ground truth: the tyre's transient slip κ', its brake pressure, above 3 m/s).
-// The bounds are the numbers this law measured when it was written (100-0 km/h, `esplab run -m
-// brake --mode abs --gear G --mu M`), a little rounded, so a change that makes the ABS worse
-// fails here: μ 0.4 N/4th 1.099/1.091 × v²/2μg, 2nd 1.118; dry N/4th 1.146/1.153, 2nd 1.251;
-// slip inside 5-25 % for ≥ 0.52 (snow) and ≥ 0.75 (dry) of the stop on the worst wheel; the
-// worst wheel cycles 1.3 (snow, 2nd gear: the engine's inertia on the rear wheels) to 4.6 (dry,
-// N) times a second (snow N 3.3, 4th 2.8; dry 2nd 2.7, 4th 3.5); no wheel locks.
-// The issue's targets (1.05 ×, ≥ 4 cycles/s on every wheel) are NOT met: see the README.
+// Issue 14: 100-0 km/h with the full pedal stops within 1.05 x v^2/(2 mu g) on mu 1.0 and 0.4 in
+// N, 2nd and 4th, within 1.10 x on mu 0.1 (mu: the tyre's peak at its axle's static load, the
+// surface's definition since issue 13). Lower bound: the physical limit of this car and tyre,
+// every wheel at its own peak mu(Fz) under the steady braking load transfer plus air drag
+// (integrated from 100 km/h; load sensitivity -0.17 costs 0.7 % on dry, drag gains more on low
+// mu): 0.999 (mu 1.0), 0.977 (0.4), 0.916 (0.1) x v^2/2mu g. Metrics from the true tyre state
+// above 3 m/s (game/manoeuvres/brake.cpp): slip band 0.4..2 x the tyre's peak slip (12.8 % on
+// dry, 8.8 % on 0.4, 5.1 % on ice), pressure cycles, lock runs. The other bounds are this law's
+// measurements (`esplab run -m brake --mode abs --gear G --mu M`), a little rounded: ratios
+// dry 1.039/1.040/1.040 (N/2nd/4th), 0.4: 1.001/1.032/1.004, 0.1: 0.958/1.028/1.007; worst
+// wheel in band 0.95-0.97 (dry, 0.4 N/4th), 0.85 (0.4 2nd), 0.69-0.89 (ice); worst wheel's
+// cycles 5.0-6.2/s except the rear wheels on 0.4 in 2nd (2.2/s: the engine's inertia on them)
+// and on ice (1.5-3.2/s: the issue's >= 4/s is NOT met there); no wheel locks.
 TEST(Manoeuvres, AbsBrakeRunsMeasureSlipBandCyclesAndLocks) {
   struct Case {
     double mu;
     int gear;
-    double max_ratio, min_band, min_cycles_per_s;
+    double min_ratio, max_ratio, min_band, min_cycles_per_s;
   };
-  const Case cases[] = {{0.4, 0, 1.105, 0.50, 3.0}, {0.4, 2, 1.125, 0.50, 1.2},
-                        {0.4, 4, 1.10, 0.50, 2.5},  {1.0, 0, 1.155, 0.75, 4.5},
-                        {1.0, 2, 1.26, 0.70, 2.5},  {1.0, 4, 1.16, 0.75, 3.0}};
+  const Case cases[] = {{1.0, 0, 0.999, 1.05, 0.90, 4.0},  {1.0, 2, 0.999, 1.05, 0.90, 4.0},
+                        {1.0, 4, 0.999, 1.05, 0.90, 4.0},  {0.4, 0, 0.977, 1.05, 0.90, 4.0},
+                        {0.4, 2, 0.977, 1.05, 0.80, 2.0},  {0.4, 4, 0.977, 1.05, 0.90, 4.0},
+                        {0.1, 0, 0.916, 1.10, 0.85, 3.0},  {0.1, 2, 0.916, 1.10, 0.65, 2.5},
+                        {0.1, 4, 0.916, 1.10, 0.65, 1.3}};
   for (const Case& c : cases) {
     game::RunSettings s;
     s.manoeuvre = "brake";
@@ -85,8 +92,8 @@ TEST(Manoeuvres, AbsBrakeRunsMeasureSlipBandCyclesAndLocks) {
     const game::RunResult r = game::runManoeuvre(s, library());
     ASSERT_TRUE(r.completed) << r.failure;
     const double ratio = r.results["distance_ratio"];
-    EXPECT_GE(ratio, 1.0) << "mu " << c.mu << " gear " << c.gear;  // v²/2μg is a hard limit
-    EXPECT_LE(ratio, c.max_ratio) << "mu " << c.mu << " gear " << c.gear;
+    EXPECT_GE(ratio, c.min_ratio) << "mu " << c.mu << " gear " << c.gear;  // the physical limit
+    EXPECT_LE(ratio, c.max_ratio) << "mu " << c.mu << " gear " << c.gear;  // issue 14's target
     EXPECT_GE(double(r.results["slip_band_fraction_min"]), c.min_band) << "mu " << c.mu << " gear " << c.gear;
     EXPECT_GE(double(r.results["abs_cycles_per_s_min"]), c.min_cycles_per_s) << "mu " << c.mu << " gear " << c.gear;
     EXPECT_LT(double(r.results["max_lock_duration_s"]), 0.02) << "mu " << c.mu << " gear " << c.gear;
@@ -122,6 +129,55 @@ TEST(Manoeuvres, AbsKeepsTheCarSteerableWhileBraking) {
   const double locked = heading_change("none");
   EXPECT_GT(with_abs, 0.10);          // > 5.7° of heading change in 2 s
   EXPECT_GT(with_abs, 3 * locked);
+}
+
+// Issue 14: the car stays steerable during an ABS stop: a lane change (one full sine of the
+// steering wheel, 90° for 2.4 s from 0.3 s) while braking from 100 km/h with the full pedal on
+// dry. With ABS the wheels keep rolling near their peak slip and keep side force, so the car
+// moves over by more than a lane (3.5 m, a motorway lane) and comes back to its heading; with
+// locked wheels (no ABS) it slides straight on. Measured (this law): ABS 3.9 m over, heading
+// back within 1°, stopped in 46.9 m; locked 0.13 m.
+TEST(Manoeuvres, AbsLaneChangeDuringAFullStop) {
+  struct Result {
+    double lateral_m = 0, heading_deg = 0, distance_m = 0;
+  };
+  auto lane_change = [](const std::string& mode_name) {
+    game::SimulationSetup setup;
+    setup.track = std::make_shared<tracks::Track>(tracks::loadTrack("brake-test-dry"));
+    setup.car = physics::loadCar(physics::defaultCarPath());
+    setup.mode = esp::loadMode(mode_name);
+    setup.use_track_start = false;
+    setup.start = tracks::StartPose{300, 0, 0, 0};
+    setup.initial_speed_mps = 100 / 3.6;
+    setup.initial_gear = 0;
+    setup.telemetry_hz = 0;
+    game::Simulation sim(setup);
+    const double yaw0 = sim.state().yaw_rad, y0 = sim.state().y_m, x0 = sim.state().x_m;
+    Result r;
+    for (int n = 0; n < 6000 && (n < 500 || sim.state().speed_mps > 0.1); ++n) {
+      input::DriverCommand c;
+      c.auto_shift = false;
+      c.gear = 0;
+      c.brake = 1.0;
+      const double t = n * 1e-3 - 0.3;
+      c.steer_wheel_rad = t > 0 && t < 2.4 ? (90 * M_PI / 180) * std::sin(2 * M_PI * t / 2.4) : 0.0;
+      sim.step(c);
+      r.lateral_m = std::max(r.lateral_m, sim.state().y_m - y0);
+    }
+    r.heading_deg = std::abs(sim.state().yaw_rad - yaw0) * 180 / M_PI;
+    r.distance_m = std::hypot(sim.state().x_m - x0, sim.state().y_m - y0);
+    return r;
+  };
+  const Result abs = lane_change("abs");
+  const Result locked = lane_change("none");
+  RecordProperty("abs_lateral_m", std::to_string(abs.lateral_m));
+  RecordProperty("abs_heading_deg", std::to_string(abs.heading_deg));
+  RecordProperty("locked_lateral_m", std::to_string(locked.lateral_m));
+  std::printf("lane change in a stop: abs %.2f m lateral, heading %.1f deg, %.1f m; locked %.2f m lateral\n",
+              abs.lateral_m, abs.heading_deg, abs.distance_m, locked.lateral_m);
+  EXPECT_GT(abs.lateral_m, 3.5);     // more than a lane over
+  EXPECT_LT(abs.heading_deg, 15.0);  // and straight again: no spin
+  EXPECT_GT(abs.lateral_m, 5 * locked.lateral_m);
 }
 
 // Thesis table 2.2: TCS at 10 % slip beats full throttle without TCS on μ 0.4.
