@@ -67,7 +67,7 @@ TEST(Manoeuvres, AbsStopsWithinTenPercentOfThePhysicalLimitOnSnow) {
 // above 3 m/s (game/manoeuvres/brake.cpp): slip band 0.4..2 x the tyre's peak slip (12.8 % on
 // dry, 8.8 % on 0.4, 5.1 % on ice), pressure cycles, lock runs. The other bounds are this law's
 // measurements (`esplab run -m brake --mode abs --gear G --mu M`), a little rounded: ratios
-// dry 1.039/1.040/1.040 (N/2nd/4th), 0.4: 1.001/1.032/1.004, 0.1: 0.958/1.028/1.007; worst
+// dry 1.039/1.040/1.040 (N/2nd/4th), 0.4: 1.001/1.031/1.004, 0.1: 0.958/1.028/1.007; worst
 // wheel in band 0.95-0.97 (dry, 0.4 N/4th), 0.85 (0.4 2nd), 0.69-0.89 (ice); worst wheel's
 // cycles 5.0-6.2/s except the rear wheels on 0.4 in 2nd (2.2/s: the engine's inertia on them)
 // and on ice (1.5-3.2/s: the issue's >= 4/s is NOT met there); no wheel locks.
