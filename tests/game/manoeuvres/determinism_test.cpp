@@ -12,7 +12,9 @@
 
 namespace {
 
-constexpr uint64_t kBrakeStopHash = 17214355341152939478ull;
+// Brake stop: issue 14 (abs2), the ABS law's valve timing, thresholds and the speed reference's pitch
+// correction move it (snow, 2nd gear: 101.4 m instead of 109.9 m).
+constexpr uint64_t kBrakeStopHash = 10625306245312414791ull;
 constexpr uint64_t kRaceStintHash = 13095620182149432219ull;
 
 TEST(Golden, BrakeStopStateHash) {
