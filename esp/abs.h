@@ -3,19 +3,21 @@
 // phase sequence of production systems (Bosch; thesis 2.4.3 names the signals; its own ABS
 // dropped the pressure to zero, which it calls slow and unsafe, ch. 5):
 //
-//   inactive --(rim decel > -a, slip > 2 %)--> hold (phase 2) --(slip > release)--> decrease
+//   inactive --(rim decel > -a, slip > half the release)--> hold (phase 2)
 //            --(slip > release)--> decrease, learning the lock-up pressure
-//   hold (2) --(-a gone before the slip threshold)--> fast increase
+//   hold (2) --(slip > release)--> decrease; --(-a gone first)--> stepped slow re-apply
 //   decrease (3; faster the deeper the slip) --(rim accel > +a or slip < reapply)--> hold (4)
 //   hold (4) --(+a gone or slip < reapply)--> fast increase (5) up to fast_rise_fraction of the
-//            learnt lock-up pressure --> stepped slow re-apply (7)
-//   slow re-apply --(slip > release, or -a with slip above half the release)--> decrease (8),
-//            learning the lock-up pressure again; --(full request held for exit_time)--> inactive
+//            learnt lock-up pressure, or until -a --> stepped slow re-apply (7)
+//   slow re-apply: -a pauses the steps; --(slip > release, or -a with slip above
+//            dive_release_share of the release)--> decrease (8), learning the lock-up pressure
+//            again; --(full request held for exit_time)--> inactive
 //
 // Slip thresholds follow the friction estimate (peak slip ~ mu^0.4 for this tyre family); rates
 // are shares of the learnt lock-up pressure, so a cycle looks alike on ice and on dry asphalt.
-// The ECU does not measure wheel pressure, so it keeps a first-order model of it (hydraulic lag)
-// to know where to start the decrease. Output: the allowed brake command per wheel [0, 1].
+// The ECU does not measure wheel pressure, so it keeps a first-order model of it (hydraulic lag).
+// The phase law sets a wheel pressure (targetPressure); the valves are timed so the model reaches
+// it by the next ECU tick. Output: the valve command per wheel [0, request].
 // Rear select-low keeps the rear axle stable on split mu; the yaw-moment build-up delay limits
 // the high-mu front wheel's pressure above the low-mu one so the driver can counter-steer.
 #include <array>

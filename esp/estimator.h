@@ -4,8 +4,8 @@
 //
 // Speed: while braking the fastest wheel is the best lower bound of the true speed, but under
 // ABS all four wheels slip, so the reference then follows the measured longitudinal acceleration
-// and may fall at most `speed_slope_margin_mps2` faster than it (about the accelerometer's
-// offset); a wheel that recovers in an ABS cycle pulls it back up. Driving (rear-wheel drive), the
+// (with the braking pitch's share, `accel_pitch_ratio`, divided out) and may fall at most
+// `speed_slope_margin_mps2` faster than it (about the accelerometer's offset); a wheel that recovers in an ABS cycle pulls it back up. Driving (rear-wheel drive), the
 // undriven front wheels are the reference. Beta: the exact kinematic relation beta' = cos(beta)
 // (a_y cos(beta) - a_x sin(beta)) / v - psi' (the thesis could not use lateral velocity; this
 // integrates it), with a leak towards 0 only in linear driving so sensor offsets cannot make it

@@ -131,6 +131,9 @@ TEST_F(ModeFileTest, MalformedFilesNameTheFileKeyAndReason) {
   expectError(R"({"ecu_rate_hz": 5})", "ecu_rate_hz", "out of range");
   expectError(R"({"abs": {"slip_release_pct": 10, "slip_reapply_pct": 12}})",
               "abs.slip_reapply_pct", "must be below");
+  // Issue 14's new keys, with their documented ranges (esp/mode.h): a share 0..1, a pitch ratio 0..0.2.
+  expectError(R"({"abs": {"dive_release_share_ratio": 1.5}})", "abs.dive_release_share_ratio", "out of range");
+  expectError(R"({"estimator": {"accel_pitch_ratio": -0.01}})", "estimator.accel_pitch_ratio", "out of range");
   expectError(R"([1, 2])", "", "expected an object");
   // Found by fuzz_mode (fuzz/regressions/mode/): escaped as nlohmann's out_of_range before.
   expectError(R"({"ecu_rate_hz": 101e999})", "", "number overflow parsing '101e999'");
