@@ -174,7 +174,7 @@ std::string modeFilePath(const std::string& name) {
 std::vector<std::string> knownModeNames() {
   std::vector<std::string> names;
   for (const std::string& n : builtInModeNames())
-    if (std::filesystem::exists(modeFilePath(n))) names.push_back(n);
+    if (std::error_code ec; std::filesystem::exists(modeFilePath(n), ec)) names.push_back(n);
   // A user's own mode copied into the folder is loadable by name too, so it is known as well.
   std::vector<std::string> extra;
   std::error_code ec;
@@ -220,7 +220,10 @@ ModeSettings loadMode(const std::string& name_or_path) {
       throw esplab::LoadError(s, "", "not a mode name (" + knownModesText() + ")");
     const std::string path = modeFilePath(s);
     // "cannot open file" alone does not tell a typo from a broken install: name the choices.
-    if (!std::filesystem::exists(path))
+    // The error_code form: a name too long for a file name is an unknown mode, not a crash
+    // (found by fuzzing tune specs: the throwing form escaped as std::filesystem_error).
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec))
       throw esplab::LoadError(path, "", "unknown mode '" + s + "' (" + knownModesText() + ")");
     return loadModeFile(path, s);
   }

@@ -36,7 +36,8 @@ Track loadTrack(const std::string& name_or_path) {
     return buildTrack(spec);
   }
   const std::string path = builtInTrackDir() + "/" + name_or_path + ".json";
-  if (name_or_path.find('/') != std::string::npos || !std::filesystem::exists(path)) {
+  std::error_code ec;  // a name too long for a file name is not a built-in track, not a crash
+  if (name_or_path.find('/') != std::string::npos || !std::filesystem::exists(path, ec)) {
     std::string known;
     for (const std::string& n : builtInTrackNames()) known += (known.empty() ? "" : ", ") + n;
     throw esplab::LoadError(name_or_path, "",

@@ -128,6 +128,14 @@ TEST(BadInput, MissingFileSaysSo) {
   expectRejected("run -m brake --car " + path, path, path, "No such file or directory", "missing");
 }
 
+// A built-in name longer than a file name may be (ENAMETOOLONG): an unknown name, exit 2 — not
+// a raw std::filesystem error with exit 1 (found by fuzzing tune specs' base_mode).
+TEST(BadInput, NameTooLongForAFileIsAnUnknownName) {
+  const std::string name(300, 'a');
+  expectRejected("run -m brake --mode " + name, "aaaa", "", "unknown mode", "long_mode");
+  expectRejected("run -m brake --track " + name, "aaaa", "", "not a built-in track", "long_track");
+}
+
 TEST(BadInput, DirectoryWhereAFileIsExpected) {
   const fs::path dir = cli_test::tempDir("bad_dir_input") / "car.json";
   fs::create_directories(dir);
