@@ -86,7 +86,8 @@ void checkTrack(const JsonReader& r, const std::string& key, const std::string& 
   const auto names = tracks::builtInTrackNames();
   if (std::find(names.begin(), names.end(), track) != names.end()) return;
   const bool is_file = (track.size() > 5 && track.ends_with(".json")) || (track.size() > 4 && track.ends_with(".csv"));
-  if (is_file && std::filesystem::is_regular_file(track)) return;
+  std::error_code ec;  // a name too long for a file name is a missing file, not a crash
+  if (is_file && std::filesystem::is_regular_file(track, ec)) return;
   std::string list;
   for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
   r.fail(key, is_file ? "track file " + esplab::quoteForError(track) + " does not exist"
@@ -199,7 +200,8 @@ TuneSpec parseTuneSpec(std::string_view text, const std::string& file, const Spe
     r.fail("base_mode", "cannot load the mode: " + std::string(e.what()));
   }
   r.string("car", spec.car);
-  if (!spec.car.empty() && !std::filesystem::is_regular_file(spec.car))
+  std::error_code car_ec;
+  if (!spec.car.empty() && !std::filesystem::is_regular_file(spec.car, car_ec))
     r.fail("car", "car file " + esplab::quoteForError(spec.car) + " does not exist");
 
   objects(r, "parameters", true, [&](JsonReader& p, std::size_t) {

@@ -55,9 +55,12 @@ double baseValue(const TuneSpec& spec, const TuneParameter& p) {
   return dot == std::string::npos ? j.at(p.key).get<double>() : j.at(p.key.substr(0, dot)).at(p.key.substr(dot + 1)).get<double>();
 }
 
-// Best of the optimiser's evaluations: feasible before infeasible, then the lower penalised
-// objective, then the earlier one (so the choice is reproducible).
+// Best of the optimiser's evaluations: one whose runs all completed before one that failed (a
+// failed candidate's fixed bad objective is not guaranteed to exceed a working but infeasible
+// one's penalised score), feasible before infeasible, then the lower penalised objective, then
+// the earlier one (so the choice is reproducible).
 bool better(const Evaluation& a, const Evaluation& b) {
+  if (a.failure.empty() != b.failure.empty()) return a.failure.empty();
   if (a.feasible != b.feasible) return a.feasible;
   if (a.penalised != b.penalised) return a.penalised < b.penalised;
   return a.index < b.index;
@@ -331,6 +334,8 @@ TuneSummary runTune(const TuneSpec& spec, const std::string& spec_text, const Tu
   // 4. The validation set, before and after.
   Evaluation validation_before, validation_after;
   bool validated = false;
+  // A best that failed (every candidate failed) has no runs to validate and no mode to write.
+  if (best && !best->failure.empty()) best = nullptr;
   if (!t.interrupted && best && !spec.validation.empty()) {
     const Evaluation* vb = t.next("validation", {}, true);
     const Evaluation* va = vb ? t.next("validation", best->unit_point, true) : nullptr;

@@ -95,7 +95,7 @@ TEST(FuzzRegressions, MappingInputsLoadOrAreRejected) {
 TEST(FuzzRegressions, TuneSpecInputsLoadOrAreRejected) {
   int rejected = 0;
   EXPECT_GE(runAll("tune_spec", fuzz::tuneSpec, &rejected), 4);  // the specs of data/tune
-  EXPECT_GE(rejected, 0);
+  EXPECT_GE(rejected, 3);  // the regression inputs with over-long names must be rejected
 }
 
 }  // namespace

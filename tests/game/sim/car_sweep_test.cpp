@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 #include <string>
 #include <utility>
@@ -74,15 +75,37 @@ std::string describe(const std::vector<std::pair<std::string, double>>& changes)
   return os.str();
 }
 
-void expectSane(const std::vector<std::pair<std::string, double>>& changes) {
+// Range ends a loader's cross-field rule refuses (a single key in range can still make an
+// unusable car): bump travel at least as long as the strut, E = 1 with a C too small for a peak,
+// a downshift above the upshift. Any other refusal is a loader bug this sweep must not hide.
+const std::set<std::string> kRefusedEnds = {
+    "front.static_length_m_min", "rear.static_length_m_min", "front.bump_travel_m_max",
+    "rear.bump_travel_m_max", "tire.ey_max", "drivetrain.upshift_rpm_min",
+    "drivetrain.downshift_rpm_max"};
+
+// `end_name`: "<key path>_min"/"_max" for a single range end ("" for combined extremes, which
+// must all load).
+void expectSane(const std::vector<std::pair<std::string, double>>& changes,
+                const std::string& end_name = "") {
   const SweepResult r = sweep(changes);
   if (r.rejected) {
+    EXPECT_TRUE(kRefusedEnds.count(end_name)) << describe(changes) << "refused: " << r.reason;
     // A refusal must say which key and why, like every loader error.
     EXPECT_NE(r.reason.find("swept-car.json"), std::string::npos) << r.reason;
     return;
   }
+  EXPECT_FALSE(kRefusedEnds.count(end_name)) << end_name << " was expected to be refused";
   EXPECT_FALSE(torture::blewUp(r.outcome))
       << describe(changes) << "-> " << r.outcome.failure << " after " << r.outcome.seconds << " s";
+}
+
+// The unchanged 997 loads and drives the sweep's 5 s without any failure: a sweep whose base
+// car were refused or crashed would prove nothing.
+TEST(CarSweep, TheUnchangedCarDrivesTheSweep) {
+  const SweepResult r = sweep({});
+  ASSERT_FALSE(r.rejected) << r.reason;
+  EXPECT_EQ(r.outcome.failure, "");
+  EXPECT_NEAR(r.outcome.seconds, 5.0, 1e-9);
 }
 
 TEST(CarSweep, TheLoaderListsItsRanges) {
@@ -102,7 +125,8 @@ class CarSweepEnd : public ::testing::TestWithParam<std::pair<esplab::NumberRang
 
 TEST_P(CarSweepEnd, RunsWithoutBlowUpOrIsRejected) {
   const auto& [range, at_max] = GetParam();
-  expectSane({{range.key_path, at_max ? range.max : range.min}});
+  expectSane({{range.key_path, at_max ? range.max : range.min}},
+             range.key_path + (at_max ? "_max" : "_min"));
 }
 
 std::vector<std::pair<esplab::NumberRange, bool>> allEnds() {
