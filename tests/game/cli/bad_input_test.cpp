@@ -66,12 +66,7 @@ const std::vector<BadCase>& corpus() {
   return cases;
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using cli_test::slurp;
 
 std::string withPath(std::string command, const std::string& path) {
   command.replace(command.find("{}"), 2, path);

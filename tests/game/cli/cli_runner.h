@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 namespace cli_test {
@@ -49,6 +51,14 @@ inline const bool kPrivateLapBook = [] {
 }();
 
 // A fresh folder per test and process, so parallel ctest runs do not share files.
+// A file's whole contents as bytes ("" if it cannot be read), for byte-for-byte comparisons.
+inline std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
 inline std::filesystem::path tempDir(const std::string& name) {
   const auto dir = std::filesystem::temp_directory_path() /
                    ("esplab_cli_" + name + "_" + std::to_string(::getpid()));

@@ -21,12 +21,7 @@ namespace fs = std::filesystem;
 using cli_test::esplab;
 using cli_test::Outcome;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using cli_test::slurp;
 
 // Small but not instant: 6 brake stops, 6 accelerations and 3 skid-pad laps with telemetry,
 // .mat files and plots, one job, so a kill lands in runs, in plots and between files.

@@ -23,12 +23,7 @@ namespace fs = std::filesystem;
 using cli_test::esplab;
 using cli_test::Outcome;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using cli_test::slurp;
 
 // Ten real runs (6 brake stops, 4 standing starts) at 20 Hz without plots or .mat files: about
 // a second of simulation on this machine.
