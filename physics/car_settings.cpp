@@ -59,6 +59,7 @@ void readTire(JsonReader r, TireSettings& t) {
   r.number("ky_load_at_peak", t.ky_load_at_peak, 0.1, 10);
   r.number("relaxation_long_m", t.relaxation_long_m, 0.01, 2);
   r.number("relaxation_lat_m", t.relaxation_lat_m, 0.01, 3);
+  r.number("pneumatic_trail_m", t.pneumatic_trail_m, 0, 0.2);
   r.number("rolling_resistance", t.rolling_resistance, 0, 0.1);
   r.number("low_speed_damping", t.low_speed_damping, 0, 2);
   r.number("low_speed_mps", t.low_speed_mps, 0.1, 10);
@@ -167,6 +168,7 @@ CarSettings parseCarLogged(std::string_view text, const std::string& path,
   JsonReader st = r.object("steering");
   st.number("ratio", c.steering.ratio, 5, 40);
   st.number("max_road_wheel_deg", c.steering.max_road_wheel_deg, 5, 60);
+  st.number("mechanical_trail_m", c.steering.mechanical_trail_m, -0.05, 0.15);
   st.rejectUnknownKeys();
   r.rejectUnknownKeys();
   return c;

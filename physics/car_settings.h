@@ -23,6 +23,11 @@ struct TireSettings {
   double ky_load_at_peak = 2.0012;     // PKY2, load (in FNOMIN) where cornering stiffness peaks [-]
   double relaxation_long_m = 0.15;     // longitudinal relaxation length [m]
   double relaxation_lat_m = 0.40;      // lateral relaxation length [m]
+  // Pneumatic trail at small slip: how far behind the wheel centre the lateral force acts, so the
+  // tyre's aligning torque is -trail * Fy. Measured passenger and sports tyres sit at 25-50 mm
+  // at small slip angles (Milliken & Milliken, Race Car Vehicle Dynamics, ch. 2: "one to two
+  // inches"); the brush model's a/3 of a 0.15 m patch gives 25 mm. (unconfirmed) [m]
+  double pneumatic_trail_m = 0.03;
   double rolling_resistance = 0.012;   // rolling-resistance coefficient [-]
   double low_speed_damping = 0.5;      // fraction of critical damping of the tyre spring near standstill [-]
   double low_speed_mps = 2.0;          // below this the low-speed damping fades in [m/s]
@@ -81,6 +86,10 @@ struct AeroSettings {
 struct SteeringSettings {
   double ratio = 14.5;                    // steering-wheel angle / road-wheel angle [-] (unconfirmed)
   double max_road_wheel_deg = 29;         // thesis 2.6 [deg]
+  // Caster trail: the contact patch sits this far behind the steering axis's ground point, so
+  // the lateral force turns the wheel back with the arm of pneumatic plus mechanical trail.
+  // Sports-car front axles carry 15-30 mm (unconfirmed) [m]
+  double mechanical_trail_m = 0.02;
 };
 
 struct CarSettings {

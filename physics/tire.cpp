@@ -96,6 +96,10 @@ TireForces TireModel::forces(double kappa, double tan_alpha, double fz_n, double
   const double fy_mag = magic(by, s_.cy, d, s_.ey, rho * alpha_peak);
   f.fx_n = dx * fx_mag;
   f.fy_n = -dy * fy_mag;  // opposes the lateral sliding
+  const double theta = std::min(rho, 1.0);
+  const double one_minus = 1 - theta;
+  const double trail = s_.pneumatic_trail_m * one_minus * one_minus * one_minus / (1 - theta + theta * theta / 3);
+  f.mz_nm = -trail * f.fy_n;
   return f;
 }
 

@@ -14,6 +14,7 @@ namespace physics {
 struct TireForces {
   double fx_n = 0;  // longitudinal force on the car, + forward [N]
   double fy_n = 0;  // lateral force on the car, + to the wheel's left [N]
+  double mz_nm = 0; // aligning torque about the wheel's vertical axis, + turns it left (ISO z) [N m]
 };
 
 // Deflection states of the transient (relaxation-length) slip model.
@@ -36,7 +37,13 @@ class TireModel {
         peak_arg_x_(peakArgument(s.cx, s.ex)),
         peak_arg_y_(peakArgument(s.cy, s.ey)) {}
 
-  // Steady-state combined-slip forces for a load fz_n [N] on a surface of peak μ `mu`.
+  // Steady-state combined-slip forces for a load fz_n [N] on a surface of peak μ `mu`. The
+  // aligning torque is -t·Fy with the brush model's pneumatic trail
+  //   t = t0 (1 - θ)³ / (1 - θ + θ²/3),  θ = min(ρ, 1)
+  // (Pacejka, Tyre and Vehicle Dynamics, 3rd ed., §3.2: the parabolic-pressure brush model),
+  // where ρ is the combined slip over its peak (the similarity method's): the trail shrinks as
+  // the rear of the patch starts to slide and is gone at the force peak, which is why a
+  // steering wheel goes light just before the front tyres give up.
   TireForces forces(double kappa, double tan_alpha, double fz_n, double mu) const;
   // Peak friction coefficient at load fz_n (load sensitivity applied; = mu at the reference load) [-].
   double peakMu(double fz_n, double mu) const;

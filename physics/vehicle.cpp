@@ -217,7 +217,7 @@ void Vehicle::updateCustom(double h) {
     ws.suspension_length_m = length[k];
     ws.road_wheel_angle_rad = w.m_steering;
     if (!ws.in_contact) {
-      ws.load_n = ws.fx_n = ws.fy_n = 0;
+      ws.load_n = ws.fx_n = ws.fy_n = ws.aligning_torque_nm = 0;
       ws.vx_mps = ws.vy_mps = 0;
       fx[k] = fz[k] = 0;
       continue;
@@ -263,6 +263,7 @@ void Vehicle::updateCustom(double h) {
     ws.load_n = load;
     ws.fx_n = tf.fx_n;
     ws.fy_n = tf.fy_n;
+    ws.aligning_torque_nm = tf.mz_nm;
     ws.vx_mps = vx;
     ws.vy_mps = vy;
     ws.mu = mu;
@@ -275,6 +276,11 @@ void Vehicle::updateCustom(double h) {
     fz[k] = load;
     forces[k] = n * load + fwd[k] * tf.fx_n + lat[k] * tf.fy_n;
     arms[k] = contact - com;
+  }
+  state_.steering_axis_torque_nm = 0;
+  for (size_t k = 0; k < 2; ++k) {
+    const WheelState& ws = state_.wheels[k];
+    if (ws.in_contact) state_.steering_axis_torque_nm += ws.aligning_torque_nm - car_.steering.mechanical_trail_m * ws.fy_n;
   }
   // Applied only after every wheel has read the chassis velocity: applyImpulse changes it at
   // once, and the wheels must not see each other's impulses within a step.

@@ -21,6 +21,7 @@ struct WheelState {
   double slip_angle_rad = 0;       // transient slip angle α' [rad]
   double load_n = 0;               // vertical load Fz [N]
   double fx_n = 0, fy_n = 0;       // tyre forces in the wheel's ground frame [N]
+  double aligning_torque_nm = 0;   // tyre's aligning torque Mz about the wheel's vertical axis, + left [N m]
   double brake_pressure = 0;       // hydraulic pressure, fraction of full [0, 1]
   double brake_torque_nm = 0;      // brake torque capacity this step [N m]
   double drive_torque_nm = 0;      // torque from the driveline [N m]
@@ -46,6 +47,10 @@ struct VehicleState {
   double body_slip_rad = 0;                       // β = atan2(vy, vx) [rad]
   double steer_wheel_rad = 0;                     // [rad]
   double road_wheel_rad = 0;                      // mean front road-wheel angle [rad]
+  // What the road does to the rack: the front tyres' torque about their steering axes (aligning
+  // torque plus the caster trail's arm on the lateral force), + would turn the wheels left. A
+  // wheel's force feedback follows it [N m].
+  double steering_axis_torque_nm = 0;
   double engine_rpm = 0;
   int gear = 0;
   double throttle = 0;

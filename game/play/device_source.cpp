@@ -40,6 +40,26 @@ input::ControlFrame DeviceSource::sample(long long tick, double speed_mps) {
   return input_.tick(tick, speed_mps, gearbox_gear_ ? gearbox_gear_() : 1);
 }
 
+std::optional<ev::ForceFeedbackLevels> DeviceSource::feel(const ev::ForceFeedbackInputs& in) {
+  const ev::MappingProfile& p = profile();
+  ev::ForceFeedbackDevice* device = fixed_ffb_;
+  if (!device && live_) {
+    if (live_->fd() != live_ffb_fd_) {
+      if (live_ffb_) live_ffb_->deviceLost();  // unplugged (and maybe back on a new descriptor)
+      live_ffb_.reset();
+      live_ffb_fd_ = live_->fd();
+      if (live_ffb_fd_ >= 0) live_ffb_ = ev::openForceFeedback(*live_, p);
+    }
+    device = live_ffb_.get();
+  }
+  if (!device || !p.force_feedback) return std::nullopt;
+  ev::ForceFeedbackSettings settings;
+  settings.gain = p.force_feedback_gain;
+  const ev::ForceFeedbackLevels levels = ev::forceFeedback(in, settings);
+  device->upload(levels);
+  return levels;
+}
+
 std::unique_ptr<DeviceSource> openDeviceSource(const DeviceChoice& choice, std::function<int()> gearbox_gear,
                                                std::string& note) {
   namespace fs = std::filesystem;
@@ -66,12 +86,15 @@ std::unique_ptr<DeviceSource> openDeviceSource(const DeviceChoice& choice, std::
     }
   }
   std::error_code ec;
+  const ev::LiveSource* live = nullptr;
   if (fs::is_regular_file(path, ec)) {
     // An evemu recording played as the device: events released by tick, as `run --events` does.
     source = std::make_unique<ev::RecordedSource>(ev::readEvemu(path));
   } else {
     try {
-      source = std::make_unique<ev::LiveSource>(path);
+      auto l = std::make_unique<ev::LiveSource>(path);
+      live = l.get();
+      source = std::move(l);
     } catch (const ev::DeviceError& e) {
       throw std::invalid_argument(std::string("--device ") + e.what() +
                                   (e.permissionDenied() ? ". " + ev::permissionHelp() : ""));
@@ -91,7 +114,9 @@ std::unique_ptr<DeviceSource> openDeviceSource(const DeviceChoice& choice, std::
   if (choice.record) source = std::make_unique<RecordingEventSource>(std::move(source), *choice.record);
   ev::DeviceInputSettings settings;
   settings.mapper.max_steer_wheel_rad = choice.max_steer_wheel_rad;
-  return std::make_unique<DeviceSource>(std::move(source), std::move(profile), settings, std::move(gearbox_gear));
+  auto device = std::make_unique<DeviceSource>(std::move(source), std::move(profile), settings, std::move(gearbox_gear));
+  device->setLiveDevice(live);
+  return device;
 }
 
 }  // namespace game::play

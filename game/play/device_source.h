@@ -6,9 +6,12 @@
 #include <functional>
 #include <iosfwd>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "game/play/control_source.h"
+#include "input/evdev/force_feedback.h"
+#include "input/evdev/live_device.h"
 #include "input/evdev/mapper.h"
 
 namespace game::play {
@@ -43,8 +46,23 @@ class DeviceSource : public ControlSource {
   std::string name() const override { return name_; }
   const input::evdev::MappingProfile& profile() const { return input_.mapper().profile(); }
 
+  // Force feedback: `feel` turns what the car does into effect levels (forceFeedback, with the
+  // profile's gain) and sends them, if the device takes force feedback and the profile turns it
+  // on. A live device's effects are opened on the first call and again after it was unplugged
+  // and came back (its effects die with the old file descriptor). Returns the levels sent, or
+  // nothing when no force feedback is going to the device.
+  std::optional<input::evdev::ForceFeedbackLevels> feel(const input::evdev::ForceFeedbackInputs& in);
+  // The live device whose effects `feel` opens (set by openDeviceSource; recordings have none).
+  void setLiveDevice(const input::evdev::LiveSource* live) { live_ = live; }
+  // Sends the levels to `device` instead (not owned; tests record the uploads this way).
+  void setForceFeedback(input::evdev::ForceFeedbackDevice* device) { fixed_ffb_ = device; }
+
  private:
   input::evdev::DeviceInput input_;
+  const input::evdev::LiveSource* live_ = nullptr;
+  std::unique_ptr<input::evdev::ForceFeedbackDevice> live_ffb_;
+  int live_ffb_fd_ = -1;  // the descriptor live_ffb_ was opened on
+  input::evdev::ForceFeedbackDevice* fixed_ffb_ = nullptr;
   std::function<int()> gearbox_gear_;
   std::string name_;
 };

@@ -16,6 +16,7 @@
 #include "common/units.h"
 #include "game/play/device_source.h"
 #include "game/play/script_keys.h"
+#include "game/play/wheel_feel.h"
 #include "game/report/lap_book.h"
 #include "render/camera.h"
 #include "render/hud.h"
@@ -146,6 +147,7 @@ int runPlay(const PlayOptions& o, std::ostream& log) {
   DeviceWithKeyboard device_and_keys(device ? static_cast<ControlSource&>(*device) : keyboard, keyboard);
   ControlSource& source = device ? static_cast<ControlSource&>(device_and_keys) : keyboard;
   bool device_connected = true;
+  WheelFeel wheel_feel(session.track());
   SchedulerSettings sched_settings = o.scheduler;
   sched_settings.step_s = o.session.step_s;
   RealTimeScheduler scheduler(sched_settings);
@@ -303,6 +305,13 @@ int runPlay(const PlayOptions& o, std::ostream& log) {
         if (quit) {
           exit_reason = "quit key";
           break;
+        }
+        // Force feedback once a frame, from the state the frame shows. Paused, the road pushes
+        // nothing: only the standstill spring may hold the wheel.
+        if (device && device_connected) {
+          input::evdev::ForceFeedbackInputs in = wheel_feel.read(session.sim());
+          if (paused) in = {0, in.speed_mps, false, false};
+          device->feel(in);
         }
         drawFrame(now_s);
         window.swapBuffers();

@@ -28,8 +28,14 @@ EvdevForceFeedback::EvdevForceFeedback(int fd, bool has_constant, bool has_sprin
     : fd_(fd), has_constant_(has_constant), has_spring_(has_spring), has_rumble_(has_rumble) {}
 
 EvdevForceFeedback::~EvdevForceFeedback() {
+  if (fd_ < 0) return;
   for (int id : {constant_id_, spring_id_, rumble_id_})
     if (id >= 0) ioctl(fd_, EVIOCRMFF, id);
+}
+
+void EvdevForceFeedback::deviceLost() {
+  fd_ = -1;
+  constant_id_ = spring_id_ = rumble_id_ = -1;
 }
 
 bool EvdevForceFeedback::send(int& id, void* effect_ptr) {
@@ -48,6 +54,7 @@ bool EvdevForceFeedback::send(int& id, void* effect_ptr) {
 }
 
 bool EvdevForceFeedback::upload(const ForceFeedbackLevels& l) {
+  if (fd_ < 0) return false;
   bool ok = true;
   if (has_constant_) {
     ff_effect e{};

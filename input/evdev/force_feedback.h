@@ -42,6 +42,9 @@ class ForceFeedbackDevice {
   virtual ~ForceFeedbackDevice() = default;
   // Sends the levels; false if the device refused (it may lack an effect).
   virtual bool upload(const ForceFeedbackLevels& levels) = 0;
+  // The device went away (unplugged): its effects died with its file descriptor, and the number
+  // may already belong to another file, so nothing may be sent to it any more, not even a stop.
+  virtual void deviceLost() {}
 };
 
 // Keeps every upload (tests).
@@ -62,6 +65,7 @@ class EvdevForceFeedback : public ForceFeedbackDevice {
   EvdevForceFeedback(int fd, bool has_constant, bool has_spring, bool has_rumble);
   ~EvdevForceFeedback() override;  // stops the effects it started
   bool upload(const ForceFeedbackLevels& levels) override;
+  void deviceLost() override;
 
  private:
   bool send(int& id, void* effect);

@@ -125,3 +125,30 @@ TEST(Tire, TransientSlipConvergesToSteadySlip) {
   EXPECT_NEAR(st.kappa, kappa / (1 + kappa), 1e-3);  // V = max(|vx|, |ωR|)
   EXPECT_NEAR(st.tan_alpha, 0.6 / vx, 1e-3);
 }
+
+// The aligning torque follows the brush model (Pacejka, Tyre and Vehicle Dynamics, §3.2): at
+// small slip the lateral force acts the pneumatic trail t0 behind the wheel centre, so
+// Mz = -t0·Fy; the trail shrinks as the patch starts to slide, so |Mz| peaks at a smaller slip
+// angle than |Fy| and is gone at the force peak. That drop is what a driver feels through the
+// wheel just before the front tyres give up.
+TEST(Tire, AligningTorqueIsTheBrushModelsTrailTimesTheLateralForce) {
+  physics::TireModel tire(kTire);
+  const double fz = kTire.nominal_load_n;
+  const physics::TireForces small = tire.forces(0, std::tan(0.002), fz, 1.0);
+  ASSERT_LT(small.fy_n, 0);
+  EXPECT_GT(small.mz_nm, 0) << "a patch sliding left turns the wheel left, towards its velocity";
+  // θ = 0.002 / α_peak ≈ 0.02 here: t/t0 = (1-θ)³/(1-θ+θ²/3) ≈ 1 - 2θ.
+  EXPECT_NEAR(-small.mz_nm / small.fy_n, kTire.pneumatic_trail_m, 0.05 * kTire.pneumatic_trail_m);
+
+  double fy_peak = 0, mz_peak = 0, alpha_fy_peak = 0, alpha_mz_peak = 0;
+  for (double a = 0; a <= 0.3; a += 0.0005) {
+    const physics::TireForces f = tire.forces(0, std::tan(a), fz, 1.0);
+    if (-f.fy_n > fy_peak) fy_peak = -f.fy_n, alpha_fy_peak = a;
+    if (f.mz_nm > mz_peak) mz_peak = f.mz_nm, alpha_mz_peak = a;
+  }
+  EXPECT_LT(alpha_mz_peak, 0.6 * alpha_fy_peak) << "the wheel goes light before the grip peak";
+  EXPECT_NEAR(tire.forces(0, std::tan(alpha_fy_peak), fz, 1.0).mz_nm, 0, 0.02 * mz_peak);
+  EXPECT_DOUBLE_EQ(tire.forces(0, std::tan(2 * alpha_fy_peak), fz, 1.0).mz_nm, 0);
+  // Braking hard at the same slip angle slides more of the patch: less trail, a lighter wheel.
+  EXPECT_LT(tire.forces(-0.05, std::tan(alpha_mz_peak), fz, 1.0).mz_nm, 0.8 * mz_peak);
+}

@@ -172,15 +172,18 @@ TEST(Vehicle, SameInputsGiveBitIdenticalState) {
   EXPECT_EQ(a, b);
 }
 
-// Linear range (a_y < 3 m/s^2): steady yaw rate matches the bicycle model
-// ψ̇ = v δ / (L + K_us v^2 / g), thesis eq. 2.10-2.17, with K_us = W_f/C_f - W_r/C_r built
-// from this model's own axle loads and cornering stiffness. Tolerance 10 % (the issue's).
-TEST(Vehicle, SteadyYawRateMatchesBicycleModel) {
-  const physics::CarSettings car = physics::loadCar(physics::defaultCarPath());
-  const double v = 20.0, delta = 0.01;  // 0.57° road-wheel angle → a_y ≈ 2.5 m/s^2
+namespace {
+// A steady turn in the linear range: road-wheel angle `delta` [rad] at about `v` [m/s], the
+// speed held by a throttle loop; averages over the last 5 of 15 s.
+struct SteadyTurn {
+  double yaw_rate_radps = 0, ay_mps2 = 0, vx_mps = 0, steering_axis_torque_nm = 0;
+  double cf_npr = 0, cr_npr = 0;  // axle cornering stiffness at static load [N/rad]
+};
+SteadyTurn steadyTurn(const physics::CarSettings& car, double v, double delta) {
   Rig rig(tracks::Track::flat(1000, 1.0, 2.0), tracks::StartPose{0, -200, 0, 0}, v, 3, car);
   rig.vehicle.drivetrain().setAutoShift(false);
-  double throttle = 0.1, yaw_sum = 0, ay_sum = 0;
+  double throttle = 0.1;
+  SteadyTurn t;
   int samples = 0;
   for (int n = 0; n < 15000; ++n) {
     physics::VehicleControls c;
@@ -190,21 +193,53 @@ TEST(Vehicle, SteadyYawRateMatchesBicycleModel) {
     rig.vehicle.setControls(c);
     rig.world.step();
     if (n >= 10000) {
-      yaw_sum += rig.vehicle.state().yaw_rate_radps;
-      ay_sum += rig.vehicle.state().speed_mps * rig.vehicle.state().yaw_rate_radps;
+      t.yaw_rate_radps += rig.vehicle.state().yaw_rate_radps;
+      t.ay_mps2 += rig.vehicle.state().speed_mps * rig.vehicle.state().yaw_rate_radps;
+      t.steering_axis_torque_nm += rig.vehicle.state().steering_axis_torque_nm;
       ++samples;
     }
   }
-  const double yaw = yaw_sum / samples, ay = ay_sum / samples;
-  ASSERT_LT(ay, 3.0);
+  t.yaw_rate_radps /= samples;
+  t.ay_mps2 /= samples;
+  t.steering_axis_torque_nm /= samples;
+  t.vx_mps = rig.vehicle.state().vx_mps;
   const double wf = car.mass_kg * kG * car.front_weight_share;
   const double wr = car.mass_kg * kG - wf;
-  const double cf = 2 * rig.vehicle.tire(0).corneringStiffness(wf / 2, 1.0);
-  const double cr = 2 * rig.vehicle.tire(2).corneringStiffness(wr / 2, 1.0);
-  const double kus = wf / cf - wr / cr;  // [rad] per g
-  const double vx = rig.vehicle.state().vx_mps;
-  const double expected = vx * delta / (car.wheelbase_m + kus * vx * vx / kG);
-  EXPECT_NEAR(yaw, expected, 0.10 * expected) << "K_us " << kus << " rad, a_y " << ay;
+  t.cf_npr = 2 * rig.vehicle.tire(0).corneringStiffness(wf / 2, 1.0);
+  t.cr_npr = 2 * rig.vehicle.tire(2).corneringStiffness(wr / 2, 1.0);
+  return t;
+}
+}  // namespace
+
+// Linear range (a_y < 3 m/s^2): steady yaw rate matches the bicycle model
+// ψ̇ = v δ / (L + K_us v^2 / g), thesis eq. 2.10-2.17, with K_us = W_f/C_f - W_r/C_r built
+// from this model's own axle loads and cornering stiffness. Tolerance 10 % (the issue's).
+TEST(Vehicle, SteadyYawRateMatchesBicycleModel) {
+  const physics::CarSettings car = physics::loadCar(physics::defaultCarPath());
+  const double delta = 0.01;  // 0.57° road-wheel angle at 20 m/s → a_y ≈ 1.5 m/s^2
+  const SteadyTurn t = steadyTurn(car, 20.0, delta);
+  ASSERT_LT(t.ay_mps2, 3.0);
+  const double wf = car.mass_kg * kG * car.front_weight_share;
+  const double wr = car.mass_kg * kG - wf;
+  const double kus = wf / t.cf_npr - wr / t.cr_npr;  // [rad] per g
+  const double expected = t.vx_mps * delta / (car.wheelbase_m + kus * t.vx_mps * t.vx_mps / kG);
+  EXPECT_NEAR(t.yaw_rate_radps, expected, 0.10 * expected) << "K_us " << kus << " rad, a_y " << t.ay_mps2;
+}
+
+// What the rack feels in a steady left turn: the front axle carries F_yf = m a_y l_r/L =
+// m a_y · front share (moment balance about the rear axle), acting the pneumatic plus the caster
+// trail behind the steering axes, so the torque is -(t_p + t_m)·F_yf: it pulls the wheels back
+// to the right. In the linear range the front slip is at most 15 % of its peak, where the brush
+// model's trail is still 0.72-1.0 of t0 (tire.h), so the torque lies between those two arms.
+TEST(Vehicle, SteeringAxisTorqueIsTheTrailsArmOnTheFrontLateralForce) {
+  const physics::CarSettings car = physics::loadCar(physics::defaultCarPath());
+  const SteadyTurn t = steadyTurn(car, 20.0, 0.01);
+  ASSERT_GT(t.ay_mps2, 1.0);
+  ASSERT_LT(t.ay_mps2, 3.0);
+  const double fyf = car.mass_kg * t.ay_mps2 * car.front_weight_share;
+  const double tp = car.tire.pneumatic_trail_m, tm = car.steering.mechanical_trail_m;
+  EXPECT_LT(t.steering_axis_torque_nm, -0.95 * (tm + 0.72 * tp) * fyf);
+  EXPECT_GT(t.steering_axis_torque_nm, -1.05 * (tm + tp) * fyf);
 }
 
 TEST(Vehicle, HealthReportsFallingThroughTheGround) {
