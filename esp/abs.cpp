@@ -65,6 +65,12 @@ void Abs::stepWheel(WheelState& w, double request, double slip, double rim_accel
         // Phase 2: the wheel dives; release once it passes the slip threshold, re-apply in
         // steps if it stops diving first.
         if (slip > s.slip_release) {
+          // Deliberately not learnt here: the release rate is a share of lock_pressure, and on
+          // this first runaway, on the pedal's initial rise, the full request as the reference
+          // empties the wheel fast; the first re-apply's fast rise is still cut short by -a.
+          // Learning the (low) pressure of the moment made the first release so slow that on
+          // ice a wheel locked for 5 s (esplab run -m brake --mode abs --gear 2 --mu 0.1: 404 m
+          // -> 535 m) and dry stops 1 % longer (1.039-1.040 -> 1.047-1.055 x v^2/2ug).
           enter(AbsPhase::kDecrease);
         } else if (decel < s.wheel_decel_threshold_mps2) {
           // Fast up to a share of the lock-up pressure, then steps; before the first lock-up
