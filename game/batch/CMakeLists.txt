@@ -1,4 +1,4 @@
-# `compare`: the run matrix, the threaded runner with resume and stop, progress; shards of the matrix (shard.cpp) and their merge (merge.cpp).
+# `compare`: the run matrix, the threaded runner with resume and stop, progress; shards of the matrix (shard.cpp) and their merge (merge.cpp); --video's side-by-side clips (compare_video.cpp, through esplab_capture).
 file(GLOB BATCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(esplab_batch STATIC ${BATCH_SOURCES})
-target_link_libraries(esplab_batch PUBLIC esplab_report PRIVATE esplab_warnings)
+target_link_libraries(esplab_batch PUBLIC esplab_report esplab_capture PRIVATE esplab_warnings)

@@ -45,10 +45,10 @@ double expectedCost(const RunSettings& s);
 std::vector<PlotRef> makePlots(const std::string& manoeuvre, const std::vector<const RunRecord*>& runs,
                                const std::filesystem::path& out_dir, TrackLibrary& library);
 // results.json (matrix order, no timing: the same for any --jobs or sharding), results.csv,
-// timing.json and report.html, each atomically.
+// timing.json and report.html (with `videos`, compare --video), each atomically.
 void writeFolderFiles(const std::filesystem::path& dir, const std::vector<RunRecord>& records,
                       const std::vector<PlotRef>& plots, const CompareSummary& summary, const nlohmann::json& timing,
-                      const std::string& note);
+                      const std::string& note, const std::vector<VideoRef>& videos = {});
 // The per-manoeuvre tables beside the thesis's.
 void printTables(const std::vector<RunRecord>& records, std::ostream& out);
 

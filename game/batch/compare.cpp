@@ -498,14 +498,14 @@ std::vector<RunSpec> buildMatrix(const CompareSettings& settings) {
 
 void batch::writeFolderFiles(const fs::path& dir, const std::vector<RunRecord>& records,
                              const std::vector<PlotRef>& plots, const CompareSummary& summary, const json& timing,
-                             const std::string& note) {
+                             const std::string& note, const std::vector<VideoRef>& videos) {
   // results.json holds no timing, so it is the same for any --jobs; timing.json has it.
   json results = json::array();
   for (const RunRecord& r : records) results.push_back(r.result);
   esplab::writeFileAtomic((dir / "results.json").string(), results.dump(2) + "\n");
   esplab::writeFileAtomic((dir / "results.csv").string(), resultsCsv(records));
   esplab::writeFileAtomic((dir / "timing.json").string(), timing.dump(2) + "\n");
-  esplab::writeFileAtomic((dir / "report.html").string(), reportHtml(records, plots, summary, note));
+  esplab::writeFileAtomic((dir / "report.html").string(), reportHtml(records, plots, summary, note, videos));
 }
 
 void batch::printTables(const std::vector<RunRecord>& records, std::ostream& out) {
@@ -522,6 +522,37 @@ void batch::printTables(const std::vector<RunRecord>& records, std::ostream& out
 }
 
 // ---- the batch -----------------------------------------------------------------------------
+
+namespace {
+
+// --video is refused before any run or file: a video that could never be made should not cost a
+// whole batch first.
+void checkVideo(const CompareSettings& settings) {
+  const CompareVideoSettings& v = settings.video_settings;
+  if (settings.shard.sharded())
+    throw std::invalid_argument("--video needs the whole matrix: a shard has only part of a manoeuvre's runs");
+  if (settings.telemetry_hz <= 0)
+    throw std::invalid_argument("--video chooses its runs and seconds from the telemetry: --telemetry-hz must be > 0");
+  if (!(v.clip_s > 0) || !(v.yaw_rate_scale_radps > 0) || !(v.body_slip_scale_deg > 0) || !(v.speed_scale_kmh > 0))
+    throw std::invalid_argument("--video: the clip length and the divergence scales must be > 0");
+  try {
+    probeSideBySide(v.view);
+  } catch (const render::RenderError& e) {
+    throw std::invalid_argument(std::string("--video: ") + e.what());
+  }
+}
+
+// Makes a directory (and its parents) or says which one could not be made and why, for exit 2
+// (fs::create_directories would throw a bare filesystem_error, exit 1).
+void makeFolder(const fs::path& p) {
+  std::error_code ec;
+  fs::create_directories(p, ec);
+  if (ec || !fs::is_directory(p))
+    throw std::invalid_argument("cannot create the output folder " + p.string() + ": " +
+                                (ec ? ec.message() : "a file is in the way"));
+}
+
+}  // namespace
 
 CompareSummary runCompare(const CompareSettings& settings, TrackLibrary& library, const RunFunction& run, std::ostream& out,
                           std::ostream& err, const std::atomic<bool>* stop) {
@@ -546,6 +577,7 @@ CompareSummary runCompare(const CompareSettings& settings, TrackLibrary& library
     shard_record = {{"shard", shard.index},  {"of", shard.count}, {"fingerprint", batch::fingerprintOf(identity)},
                     {"matrix", identity},    {"runs", ids},       {"complete", false}};
   }
+  if (settings.video) checkVideo(settings);
   CompareSummary summary;
   summary.runs = int(matrix.size());
 
@@ -580,11 +612,16 @@ CompareSummary runCompare(const CompareSettings& settings, TrackLibrary& library
       throw std::invalid_argument(settings.resume_dir + ": shard " + was + " was started with other options (" +
                                   diff + ")");
   }
-  fs::create_directories(dir / "runs");
+  makeFolder(dir / "runs");
   batch::removeStaleTemporaries(dir);
   // A fresh unsharded batch in a former shard's folder: the old record would vouch for files
   // that are no longer the shard's.
-  if (!shard.sharded() && settings.resume_dir.empty()) fs::remove(shard_file);
+  if (!shard.sharded() && settings.resume_dir.empty()) {
+    std::error_code ec;
+    fs::remove(shard_file, ec);
+    if (ec)
+      throw std::invalid_argument("cannot remove the old shard record " + shard_file.string() + ": " + ec.message());
+  }
   // Names this batch in the lap book (batch_key); a resumed batch keeps the id it started with.
   const fs::path batch_id_file = dir / "batch-id";
   std::string batch_id;
@@ -592,14 +629,20 @@ CompareSummary runCompare(const CompareSettings& settings, TrackLibrary& library
     batch_id = readFile(batch_id_file);
     while (!batch_id.empty() && std::isspace(static_cast<unsigned char>(batch_id.back()))) batch_id.pop_back();
   }
-  if (batch_id.empty()) {
+  const bool new_batch_id = batch_id.empty();
+  if (new_batch_id) {
     std::random_device rd;
     char buf[64];
     std::snprintf(buf, sizeof buf, "%s-%08x%08x", utcTimestamp().c_str(), rd(), rd());
     batch_id = buf;
-    esplab::writeFileAtomic(batch_id_file.string(), batch_id + "\n");
   }
-  if (shard.sharded()) esplab::writeFileAtomic(shard_file.string(), shard_record.dump(2) + "\n");
+  try {
+    // The first files of the batch: a folder that takes none is bad input (exit 2), not a failed run.
+    if (new_batch_id) esplab::writeFileAtomic(batch_id_file.string(), batch_id + "\n");
+    if (shard.sharded()) esplab::writeFileAtomic(shard_file.string(), shard_record.dump(2) + "\n");
+  } catch (const esplab::WriteError& e) {
+    throw std::invalid_argument(std::string("cannot write to the output folder: ") + e.what());
+  }
   const bool telemetry = settings.telemetry_hz > 0;
 
   std::vector<RunRecord> records(matrix.size());
@@ -848,6 +891,31 @@ CompareSummary runCompare(const CompareSettings& settings, TrackLibrary& library
   for (size_t i = 0; i < records.size(); ++i)
     if (!records[i].ok() || write_failed[i]) ++summary.failed;
 
+  // The videos, on this thread after every run: each re-simulates two runs (deterministic, so the
+  // table's runs) and renders them; the EGL context is this thread's.
+  std::vector<VideoRef> videos;
+  if (settings.video) {
+    const auto t0 = Clock::now();
+    for (const ManoeuvreInfo& info : manoeuvreList()) {
+      std::vector<const RunRecord*> group;
+      for (const RunRecord& r : records)
+        if (r.spec.settings.manoeuvre == info.name) group.push_back(&r);
+      if (group.empty()) continue;
+      const auto v0 = Clock::now();
+      VideoRef v = makeCompareVideo(info.name, group, dir, library, settings.video_settings);
+      const double v_wall = std::chrono::duration<double>(Clock::now() - v0).count();
+      if (!v.stem.empty()) {
+        ++summary.videos;
+        progress.message("video " + v.stem + ".mp4: " + v.caption + " (" + number2(v_wall) + " s wall)");
+      } else {
+        summary.video_errors += v.failed;
+        progress.message("no video of " + info.name + ": " + v.error);
+      }
+      videos.push_back(std::move(v));
+    }
+    summary.video_wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  }
+
   json timing = json::object();
   json per_run = json::array();
   for (const RunRecord& r : records) {
@@ -867,7 +935,16 @@ CompareSummary runCompare(const CompareSettings& settings, TrackLibrary& library
                      {"run_wall_s", summary.run_wall_s}, {"plot_wall_s", plot_wall_s},
                      {"plots", plots.size()}, {"realtime_factor", rtf}, {"jobs", jobs},
                      {"executed", summary.executed}, {"resumed", summary.resumed}};
-  batch::writeFolderFiles(dir, records, plots, summary, timing, note);
+  std::string full_note = note;
+  if (settings.video) {
+    timing["total"]["video_wall_s"] = summary.video_wall_s;
+    timing["total"]["videos"] = summary.videos;
+    char v[160];
+    std::snprintf(v, sizeof v, " %d side-by-side video%s in %.1f s wall (included).", summary.videos,
+                  summary.videos == 1 ? "" : "s", summary.video_wall_s);
+    full_note += v;
+  }
+  batch::writeFolderFiles(dir, records, plots, summary, timing, full_note, videos);
   if (shard.sharded() && write_errors.empty()) {
     // Last, and only when every run's files were written: the merge takes a shard only once
     // this says so (a run whose files failed is done again by --resume).
@@ -877,7 +954,9 @@ CompareSummary runCompare(const CompareSettings& settings, TrackLibrary& library
   if (settings.print_tables) batch::printTables(records, out);
   for (const std::string& e : write_errors) err << "esplab compare: " << e << "\n";
   for (const std::string& e : plot_errors) err << "esplab compare: " << e << "\n";
-  out << summary.runs << " runs, " << summary.failed << " failed. " << note << "\n"
+  for (const VideoRef& v : videos)
+    if (v.failed) err << "esplab compare: no video of " << v.manoeuvre << ": " << v.error << "\n";
+  out << summary.runs << " runs, " << summary.failed << " failed. " << full_note << "\n"
       << "Report: " << (dir / "report.html").string() << "\n";
   return summary;
 }

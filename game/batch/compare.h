@@ -12,6 +12,8 @@
 //   DIR/telemetry/<id>.csv  telemetry, header = telemetryColumns()
 //   DIR/mat/<id>.mat        the thesis logger's variables (game/mat_writer.h)
 //   DIR/plots/<manoeuvre>-<signal>.{png,svg}
+//   DIR/videos/<manoeuvre>.{mp4,png}  with `video`: two runs side by side and the poster
+//                           (game/batch/compare_video.h says which runs and seconds)
 //
 // Every file appears atomically; `resume_dir` skips runs whose runs/<id>.json exists.
 //
@@ -27,6 +29,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "game/batch/compare_video.h"
 #include "game/manoeuvres/manoeuvres.h"
 #include "game/manoeuvres/track_library.h"
 #include "game/report/run_record.h"
@@ -66,6 +69,10 @@ struct CompareSettings {
   // A race lap takes about 1 s here and the longest run (a limit search) under a minute.
   double wall_limit_s = 600;
   ShardSpec shard;                      // run only this slice of the matrix; count 0 = all of it
+  // A side-by-side MP4 per manoeuvre after the runs (needs EGL, telemetry, the whole matrix: no
+  // shard). Off: no EGL is opened and every file is as without the option.
+  bool video = false;
+  CompareVideoSettings video_settings;  // clip length, view size, frame rate
 };
 
 // Joins shard folders (compare --merge): the same results.json, results.csv, report.html,

@@ -44,7 +44,7 @@ int plannedFrames(const CaptureRunSettings& s) {
 CaptureOutcome captureRun(const RunSettings& rs, TrackLibrary& library,
                           const CaptureRunSettings& cs) {
   if (cs.fps < 1 || cs.fps > 1000) throw std::invalid_argument("--fps must be 1..1000");
-  if (!cs.at_s && cs.out_dir.empty() && cs.video_path.empty())
+  if (!cs.at_s && cs.out_dir.empty() && cs.video_path.empty() && !cs.frame_sink)
     throw std::invalid_argument("capture: give --out DIR, --video FILE.mp4 or both");
   if (cs.at_s && cs.still_path.empty()) throw std::invalid_argument("--at needs --out FILE.png");
   const auto t0 = std::chrono::steady_clock::now();
@@ -86,6 +86,7 @@ CaptureOutcome captureRun(const RunSettings& rs, TrackLibrary& library,
         if (!video.isOpen()) video.open(cs.video_path, img.width, img.height, cs.fps);
         video.addFrame(img);
       }
+      if (cs.frame_sink) cs.frame_sink(img);
     }
     ++out.frames_written;
     last_frame = std::chrono::steady_clock::now();

@@ -6,6 +6,7 @@
 // with from + k / fps < to (half-open, so 1 s at 10 fps is 10 frames, t = 0.0 … 0.9 s), up to
 // the run's end. Tyre marks and the strip chart are fed at history_hz by tick index, whatever
 // the frame rate, so a still at t shows what frame t of any capture shows.
+#include <functional>
 #include <optional>
 #include <string>
 
@@ -27,6 +28,9 @@ struct CaptureRunSettings {
   std::string video_path;          // H.264 MP4 of the sequence; "" = none
   double history_hz = 100;         // tyre-mark and strip-chart sampling [Hz], independent of fps
   bool progress = false;           // frames done and frame rate on stderr every ~2 s of wall time
+  // Each frame of the sequence, in order, instead of (or besides) files: the side-by-side video
+  // (game/capture/side_by_side.h) composes two runs' frames from it.
+  std::function<void(const render::Image&)> frame_sink;
 };
 
 struct CaptureOutcome {

@@ -1,4 +1,5 @@
 // `esplab compare`: the thesis's ESP-mode comparison (game/compare.h) from the command line.
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <stdexcept>
@@ -57,6 +58,15 @@ void addCompareCommand(CLI::App& app, int& exit_code) {
       "join these shard folders (compare --shard K/N) into --out: the results, report, plots and lap-book rows of "
       "one unsharded batch; the matrix options come from the shards");
   merge_opt->expected(1, -1);
+  CLI::Option* video_opt = cmd->add_flag(
+      "--video", s->video,
+      "also write videos/<manoeuvre>.mp4: the manoeuvre's two most different modes side by side (chase camera, "
+      "640x360 each, 30 fps), shown in report.html; needs EGL (README \"Videos in the report\")");
+  cmd->add_option("--video-clip-s", s->video_settings.clip_s, "length of each video [s of simulated time]")
+      ->check(CLI::Range(0.1, 60.0))
+      ->needs(video_opt);
+  video_opt->excludes(shard_opt);
+  video_opt->excludes(merge_opt);
   // A merge takes its matrix from the shards: options that shape a matrix would be ignored.
   for (CLI::Option* o : {shard_opt, resume_opt, manoeuvres_opt, modes_opt, aggressiveness_opt, wall_limit_opt,
                          telemetry_opt, no_mat_opt, quick_opt})
@@ -90,11 +100,19 @@ void addCompareCommand(CLI::App& app, int& exit_code) {
       std::cerr << "esplab compare: " << e.what() << "\n";
       exit_code = 2;
       return;
+    } catch (const std::filesystem::filesystem_error& e) {
+      // The output place refused a file operation the batch does not name itself: its message
+      // names the path; like an unwritable --out, that is bad input.
+      std::cerr << "esplab compare: " << e.what() << "\n";
+      exit_code = 2;
+      return;
     }
     if (summary.out_of_space) {
       exit_code = 2;  // the output place is unusable, as an unwritable --out is
     } else if (summary.interrupted) {
       exit_code = 130;  // the shell's code for "stopped by SIGINT"
+    } else if (summary.video_errors > 0) {
+      exit_code = 2;  // a video that cannot be written, as in `esplab capture` (the report says why)
     } else {
       exit_code = summary.failed > 0 ? 1 : 0;
     }

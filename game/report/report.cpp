@@ -437,7 +437,8 @@ std::string resultsCsv(const std::vector<RunRecord>& records) {
 }
 
 std::string reportHtml(const std::vector<RunRecord>& records, const std::vector<PlotRef>& plots,
-                       const CompareSummary& summary, const std::string& timing_note) {
+                       const CompareSummary& summary, const std::string& timing_note,
+                       const std::vector<VideoRef>& videos) {
   std::ostringstream os;
   os << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n"
         "<title>esplab compare</title>\n<style>\n"
@@ -450,7 +451,8 @@ std::string reportHtml(const std::vector<RunRecord>& records, const std::vector<
         ".thesis table{color:#555}\n.thesis caption{font-weight:normal;font-style:italic}\n"
         ".plots{display:flex;flex-wrap:wrap}\n.plots figure{margin:0 1em 1em 0}\n"
         ".plots img{width:560px;border:1px solid #ddd}\nfigcaption{font-size:12px}\n"
-        "</style></head><body>\n";
+     << (videos.empty() ? "" : ".plots video{width:1120px;max-width:100%;border:1px solid #ddd}\n")
+     << "</style></head><body>\n";
   os << "<h1>esplab compare: what each ESP mode does to a 997</h1>\n";
   os << "<p>Porsche 997 Carrera S, esplab " << ESPLAB_VERSION << ". " << summary.runs << " runs ("
      << summary.failed << " failed). " << htmlEscape(timing_note) << "</p>\n";
@@ -479,6 +481,18 @@ std::string reportHtml(const std::vector<RunRecord>& records, const std::vector<
       os << "<div class=\"thesis\">" << htmlTable(thesisTable(*th)) << "<small>" << htmlEscape(th->caption)
          << "</small></div>\n";
     os << "</div>\n<div class=\"plots\">\n";
+    // The video first, the width of two plots, beside them: what the plots draw as lines, seen.
+    for (const VideoRef& v : videos) {
+      if (v.manoeuvre != m) continue;
+      if (v.stem.empty()) {
+        os << "<p class=\"failed\">No video of " << htmlEscape(m) << ": " << htmlEscape(v.error) << "</p>\n";
+        continue;
+      }
+      const std::string stem = htmlEscape(v.stem);
+      os << "<figure class=\"video\"><video controls muted loop playsinline preload=\"metadata\" poster=\"" << stem
+         << ".png\"><source src=\"" << stem << ".mp4\" type=\"video/mp4\"><a href=\"" << stem << ".mp4\">" << stem
+         << ".mp4</a></video><figcaption>" << htmlEscape(v.caption) << "</figcaption></figure>\n";
+    }
     for (const PlotRef& p : plots)
       if (p.manoeuvre == m)
         os << "<figure><a href=\"" << htmlEscape(p.stem) << ".svg\"><img src=\"" << htmlEscape(p.stem)

@@ -25,6 +25,16 @@ struct PlotRef {
   std::string caption;
 };
 
+// A side-by-side video written for the report (compare --video): videos/<manoeuvre>.mp4 and its
+// poster videos/<manoeuvre>.png, or why it was not made.
+struct VideoRef {
+  std::string manoeuvre;
+  std::string stem;     // relative to the output folder, without extension; "" when not made
+  std::string caption;  // which runs, which seconds
+  std::string error;    // why there is no video ("" when there is)
+  bool failed = false;  // a video was due and could not be written (not: no pair of runs to film)
+};
+
 // The table of one manoeuvre's runs (in matrix order). A failed run's column says why.
 Table manoeuvreTable(const std::string& manoeuvre, const std::vector<const RunRecord*>& runs);
 Table thesisTable(const ThesisTable& t);
@@ -40,7 +50,9 @@ std::string formatNumber(double v, int decimals);
 std::string humanLabel(const std::string& key);
 
 std::string resultsCsv(const std::vector<RunRecord>& records);
+// `videos` empty (no --video): the page has no video element and no word about videos.
 std::string reportHtml(const std::vector<RunRecord>& records, const std::vector<PlotRef>& plots,
-                       const CompareSummary& summary, const std::string& timing_note);
+                       const CompareSummary& summary, const std::string& timing_note,
+                       const std::vector<VideoRef>& videos = {});
 
 }  // namespace game

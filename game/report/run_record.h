@@ -41,6 +41,9 @@ struct CompareSummary {
   double simulated_s = 0;    // of the runs executed now [s]
   double run_wall_s = 0;     // sum of those runs' wall times [s]
   double wall_s = 0;         // of the whole batch, plots included [s]
+  int videos = 0;            // side-by-side videos written (compare --video)
+  int video_errors = 0;      // manoeuvres whose video could not be made (the report says why)
+  double video_wall_s = 0;   // wall time spent making videos, included in wall_s [s]
 };
 
 }  // namespace game

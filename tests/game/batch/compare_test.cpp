@@ -352,6 +352,37 @@ TEST(Compare, WriteFailureIsCountedBeforeTheTotalsArePrinted) {
   EXPECT_NE(slurp(d / "report.html").find("6 runs (1 failed)"), std::string::npos);
 }
 
+// An output folder that cannot be made (a file in the way: works as root, where chmod would not)
+// is bad input naming the folder, before any run; so is a former shard's record that cannot be
+// removed. Both were bare std::filesystem errors (exit 1) before.
+TEST(Compare, AnUnusableOutputFolderIsBadInputNamingThePath) {
+  TrackLibrary library;
+  const fs::path d = freshDir("unusable-out");
+  std::ofstream(d / "plain") << "a file\n";
+  int runs = 0;
+  const RunFunction counting = [&](const RunSettings& s, TrackLibrary&) {
+    ++runs;
+    return syntheticRun(s);
+  };
+  std::ostringstream out, err;
+  try {
+    runCompare(smallSettings(d / "plain" / "cmp"), library, counting, out, err);
+    ADD_FAILURE() << "a folder below a file was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find((d / "plain" / "cmp" / "runs").string()), std::string::npos) << e.what();
+  }
+  fs::create_directories(d / "old" / "shard.json" / "inside");
+  try {
+    CompareSettings s = smallSettings(d / "old");
+    s.lap_book = false;
+    runCompare(s, library, counting, out, err);
+    ADD_FAILURE() << "a shard record that cannot be removed was ignored";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find((d / "old" / "shard.json").string()), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(runs, 0);
+}
+
 // Issue 10 defect 2: FMVSS 126 runs on a pad built in memory; compare's own track cache could not
 // load it by name and the path plot said the track "could not be loaded". The plot now asks the
 // track library for the track the run drove on.

@@ -1,0 +1,171 @@
+#include "game/batch/compare_video.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+#include "game/manoeuvres/manoeuvre.h"
+#include "render/egl_context.h"
+
+namespace game {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// A run the video can simulate again and get the same run: one simulation (no limit search, no
+// series), it ran to a result (it did not throw) and no watchdog cut it short (wall time is not
+// part of a replay).
+bool replayable(const RunRecord& r) {
+  const RunSettings& s = r.spec.settings;
+  if (s.find_max_speed || !findManoeuvre(s.manoeuvre).make) return false;
+  if (!r.result.contains("state_hash") || r.telemetry.size() < 2) return false;
+  return r.result.value("failure", std::string()).rfind("watchdog:", 0) != 0;
+}
+
+// Driven under the same conditions: everything but the ESP mode (and the mode's TCS slip target).
+bool sameConditions(const RunSettings& a, const RunSettings& b) {
+  return a.manoeuvre == b.manoeuvre && a.track == b.track && a.car == b.car &&
+         a.aggressiveness == b.aggressiveness && a.mu == b.mu && a.gear == b.gear && a.speed_kmh == b.speed_kmh &&
+         a.laps == b.laps && a.step_s == b.step_s && a.replay_path == b.replay_path && a.events_path == b.events_path;
+}
+
+std::string fixed(double v, int decimals) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+  return buf;
+}
+
+}  // namespace
+
+std::optional<VideoChoice> chooseVideo(const std::vector<const RunRecord*>& runs, const CompareVideoSettings& s,
+                                       std::string* why) {
+  std::optional<VideoChoice> best;
+  int candidates = 0;
+  for (size_t i = 0; i < runs.size(); ++i) {
+    if (!replayable(*runs[i])) continue;
+    ++candidates;
+    for (size_t j = i + 1; j < runs.size(); ++j) {
+      if (!replayable(*runs[j]) || !sameConditions(runs[i]->spec.settings, runs[j]->spec.settings)) continue;
+      const std::vector<TelemetrySample>& ta = runs[i]->telemetry;
+      const std::vector<TelemetrySample>& tb = runs[j]->telemetry;
+      // Both traces are sampled at the batch's telemetry rate from the same start: index k is
+      // the same instant in both.
+      const size_t n = std::min(ta.size(), tb.size());
+      const double dt = ta[1].time_s - ta[0].time_s;
+      if (!(dt > 0)) continue;
+      const size_t w = std::clamp<size_t>(size_t(std::llround(s.clip_s / dt)), 1, n);
+      std::vector<double> d(n);
+      for (size_t k = 0; k < n; ++k)
+        d[k] = std::abs(ta[k].yaw_rate_radps - tb[k].yaw_rate_radps) / s.yaw_rate_scale_radps +
+               std::abs(ta[k].body_slip_deg - tb[k].body_slip_deg) / s.body_slip_scale_deg +
+               std::abs(ta[k].speed_kmh - tb[k].speed_kmh) / s.speed_scale_kmh;
+      // The clip-long window with the largest sum (a running sum; the first on a tie).
+      double sum = 0;
+      for (size_t k = 0; k < w; ++k) sum += d[k];
+      double best_sum = sum;
+      size_t best_start = 0;
+      for (size_t k = w; k < n; ++k) {
+        sum += d[k] - d[k - w];
+        if (sum > best_sum) best_sum = sum, best_start = k - w + 1;
+      }
+      const double score = best_sum / double(w);
+      if (!best || score > best->score) {
+        VideoChoice c;
+        c.a = runs[i];
+        c.b = runs[j];
+        c.from_s = std::max(0.0, ta[best_start].time_s);
+        c.to_s = c.from_s + s.clip_s;
+        c.score = score;
+        best = c;
+      }
+    }
+  }
+  if (!best && why)
+    *why = candidates < 2 ? "fewer than two runs that can be replayed (a limit search, a series of runs, a run "
+                            "that threw or hit the watchdog cannot)"
+                          : "no two runs driven under the same conditions in different modes";
+  return best;
+}
+
+std::string videoLabel(const RunRecord& r) {
+  std::string s = r.spec.label + ": ";
+  if (r.ok()) {
+    s += "completed";
+  } else {
+    std::string f = r.failure();
+    if (f.size() > 40) f = f.substr(0, 37) + "...";
+    s += f;
+  }
+  if (r.result.value("spun", false)) s += ", spun";
+  if (const int cones = r.result.value("cones_hit", 0); cones > 0)
+    s += ", " + std::to_string(cones) + (cones == 1 ? " cone" : " cones");
+  int shown = 0;
+  for (const std::string& key : findManoeuvre(r.spec.settings.manoeuvre).result_metrics) {
+    if (shown == 2) break;
+    const auto it = r.result.find(key);
+    if (it == r.result.end()) continue;
+    if (it->is_boolean()) {
+      s += ", " + humanLabel(key) + " " + (it->get<bool>() ? "yes" : "no");
+    } else if (it->is_number()) {
+      // humanLabel gives "entry speed [km/h]"; a label reads "entry speed 80.00 km/h".
+      const std::string h = humanLabel(key);
+      const size_t unit = h.find(" [");
+      s += ", " + h.substr(0, unit) + " " + fixed(it->get<double>(), 2);
+      if (unit != std::string::npos) s += " " + h.substr(unit + 2, h.size() - unit - 3);
+    } else {
+      continue;
+    }
+    ++shown;
+  }
+  return s;
+}
+
+VideoRef makeCompareVideo(const std::string& manoeuvre, const std::vector<const RunRecord*>& runs,
+                          const fs::path& dir, TrackLibrary& library, const CompareVideoSettings& s) {
+  VideoRef ref;
+  ref.manoeuvre = manoeuvre;
+  std::string why;
+  const std::optional<VideoChoice> c = chooseVideo(runs, s, &why);
+  if (!c) {
+    ref.error = why;
+    return ref;
+  }
+  std::array<SideBySideView, 2> views;
+  const RunRecord* pair[2] = {c->a, c->b};
+  for (int i = 0; i < 2; ++i) {
+    views[size_t(i)].run = pair[i]->spec.settings;
+    // The capture's frames stretch a run's wall time; the watchdog guards the batch's runs, and
+    // this one already ran inside it.
+    views[size_t(i)].run.wall_limit_s = 0;
+    views[size_t(i)].label = videoLabel(*pair[i]);
+  }
+  const std::string stem = "videos/" + manoeuvre;
+  try {
+    std::error_code ec;
+    fs::create_directories(dir / "videos", ec);
+    if (ec) throw render::RenderError("cannot create " + (dir / "videos").string() + ": " + ec.message());
+    const SideBySideOutcome o = writeSideBySide(views, c->from_s, c->to_s, (dir / (stem + ".mp4")).string(),
+                                                (dir / (stem + ".png")).string(), library, s.view);
+    // Deterministic runs give the recorded final state again; anything else would film another run
+    // than the table's row, so the files go.
+    for (int i = 0; i < 2; ++i)
+      if (std::to_string(o.runs[size_t(i)].state_hash) != pair[i]->result.value("state_hash", std::string())) {
+        fs::remove(dir / (stem + ".mp4"), ec);
+        fs::remove(dir / (stem + ".png"), ec);
+        throw std::runtime_error(pair[i]->spec.id + " simulated again ended in another state than the recorded run");
+      }
+  } catch (const std::exception& e) {
+    ref.error = e.what();
+    ref.failed = true;
+    return ref;
+  }
+  ref.stem = stem;
+  ref.caption = c->a->spec.label + " (left) and " + c->b->spec.label + " (right), " + fixed(c->from_s, 1) + "-" +
+                fixed(c->to_s, 1) + " s: the pair of modes and the " + fixed(s.clip_s, 0) +
+                " s in which they differ most (yaw rate, body slip, speed)";
+  return ref;
+}
+
+}  // namespace game

@@ -1,0 +1,56 @@
+#pragma once
+// `esplab compare --video`: per manoeuvre, one side-by-side chase-camera MP4 of its two most
+// telling runs (game/capture/side_by_side.h), for report.html to show beside the plots.
+//
+// The rule, written once here and nowhere else: two runs of a manoeuvre are a candidate pair when
+// they were driven under the same conditions and differ in the ESP mode only (same gear, driver
+// factor, speed, μ, track, car, laps; a limit search, a series manoeuvre or a run that threw or
+// hit the watchdog cannot be replayed and is no candidate). Their divergence at a telemetry sample
+// is
+//     d = |Δ yaw rate| / yaw_rate_scale + |Δ body slip| / body_slip_scale + |Δ speed| / speed_scale
+// and a pair's score is the largest mean of d over a clip_s window. The pair with the highest
+// score (the first in matrix order on a tie) is filmed, over that window: the seconds in which the
+// two modes look most different.
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "game/capture/side_by_side.h"
+#include "game/manoeuvres/track_library.h"
+#include "game/report/report.h"
+#include "game/report/run_record.h"
+
+namespace game {
+
+struct CompareVideoSettings {
+  SideBySideSettings view;            // 640x360 per run, 30 fps, chase camera, HUD
+  double clip_s = 4;                  // clip length [s of simulated time], > 0
+  double yaw_rate_scale_radps = 0.5;  // a yaw-rate difference that scores 1 [rad/s], > 0
+  double body_slip_scale_deg = 5;     // a body-slip difference that scores 1 [deg], > 0
+  double speed_scale_kmh = 18;        // a speed difference that scores 1 [km/h] (5 m/s), > 0
+};
+
+// Which two runs of a manoeuvre, and when.
+struct VideoChoice {
+  const RunRecord* a = nullptr;  // the earlier of the two in matrix order
+  const RunRecord* b = nullptr;
+  double from_s = 0, to_s = 0;   // the clip [s]
+  double score = 0;              // mean divergence over the clip [-]
+};
+
+// The pair and window by the rule above, from the runs' recorded telemetry; nullopt when the
+// manoeuvre has no candidate pair (why goes to *why when given).
+std::optional<VideoChoice> chooseVideo(const std::vector<const RunRecord*>& runs, const CompareVideoSettings& s,
+                                       std::string* why = nullptr);
+
+// The band label of a run: "<label>: <result>, <its manoeuvre's first two result metrics>".
+std::string videoLabel(const RunRecord& r);
+
+// Writes videos/<manoeuvre>.mp4 and .png (the poster) under `dir` for one manoeuvre's runs (matrix
+// order) and returns the report's reference, with `error` set instead when no video was made (no
+// pair, a re-simulated run that is not the recorded one, EGL or a file failed).
+VideoRef makeCompareVideo(const std::string& manoeuvre, const std::vector<const RunRecord*>& runs,
+                          const std::filesystem::path& dir, TrackLibrary& library, const CompareVideoSettings& s);
+
+}  // namespace game

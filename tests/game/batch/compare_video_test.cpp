@@ -1,0 +1,198 @@
+// compare --video (game/batch/compare_video.cpp): the rule that picks a manoeuvre's two most
+// different runs and their seconds, and a real tiny batch that writes a playable side-by-side MP4
+// which report.html shows, while a batch without --video writes the same results.json.
+#include "game/batch/compare_video.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "game/batch/compare.h"
+#include "render/image_io.h"
+#include "render/video_writer.h"
+
+namespace game {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path freshDir(const std::string& name) {
+  const fs::path d = fs::path(testing::TempDir()) / ("esplab_video_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// As the render tests do (tests/render/egl_environment_test.cpp): without a headless EGL context
+// a video test fails in CI (CI set) and is skipped elsewhere, with the renderer's reason.
+#define REQUIRE_EGL_OR_SKIP()                                                                     \
+  do {                                                                                            \
+    try {                                                                                         \
+      probeSideBySide();                                                                          \
+    } catch (const std::exception& e) {                                                           \
+      const char* ci = std::getenv("CI");                                                         \
+      if (ci && *ci) GTEST_FAIL() << "CI: no headless EGL context: " << e.what();                 \
+      GTEST_SKIP() << "no headless EGL context (video tests skipped; in CI they fail): " << e.what(); \
+    }                                                                                             \
+  } while (0)
+
+// A lane-change run with a made-up trace: 10 s at 10 Hz, yaw rate `yaw(t)`.
+RunRecord record(const std::string& mode, int gear, double (*yaw)(double)) {
+  RunRecord r;
+  r.spec.id = "lane-change-" + mode + "-g" + std::to_string(gear);
+  r.spec.label = mode;
+  r.spec.settings.manoeuvre = "lane-change";
+  r.spec.settings.mode = mode;
+  r.spec.settings.gear = gear;
+  r.result = {{"completed", true}, {"failure", ""}, {"state_hash", "1"}, {"cones_hit", 0}};
+  for (int k = 0; k <= 100; ++k) {
+    TelemetrySample t;
+    t.time_s = 0.1 * k;
+    t.speed_kmh = 80;
+    t.yaw_rate_radps = yaw(t.time_s);
+    r.telemetry.push_back(t);
+  }
+  return r;
+}
+
+double calm(double) { return 0.1; }
+// Differs from calm by 1 rad/s between 6 and 8 s only.
+double swerve(double t) { return t >= 6 && t < 8 ? 1.1 : 0.1; }
+// Differs from calm a little everywhere.
+double wobble(double) { return 0.2; }
+
+TEST(CompareVideoChoice, PicksTheMostDifferentPairAndTheSecondsTheyDifferMost) {
+  const RunRecord a = record("abs-tcs", -2, calm), b = record("race-low", -2, wobble),
+                  c = record("off-low", -2, swerve);
+  CompareVideoSettings s;
+  s.clip_s = 2;
+  const auto choice = chooseVideo({&a, &b, &c}, s);
+  ASSERT_TRUE(choice);
+  // abs-tcs/off-low: mean d over 6-8 s = 1 / 0.5 = 2; race-low/off-low: (1 - 0.1) / 0.5 = 1.8;
+  // abs-tcs/race-low: 0.2 everywhere.
+  EXPECT_EQ(choice->a, &a);
+  EXPECT_EQ(choice->b, &c);
+  EXPECT_NEAR(choice->from_s, 6.0, 1e-9);
+  EXPECT_NEAR(choice->to_s, 8.0, 1e-9);
+  EXPECT_NEAR(choice->score, 2.0, 1e-9);
+}
+
+TEST(CompareVideoChoice, PairsOnlyRunsDrivenUnderTheSameConditions) {
+  // The swerving run is held in another gear: not a pair with either, however different.
+  const RunRecord a = record("abs-tcs", -2, calm), b = record("race-low", -2, wobble),
+                  c = record("off-low", 2, swerve);
+  const auto choice = chooseVideo({&a, &b, &c}, CompareVideoSettings{});
+  ASSERT_TRUE(choice);
+  EXPECT_EQ(choice->a, &a);
+  EXPECT_EQ(choice->b, &b);
+  RunRecord limit = record("snow", -2, swerve);
+  limit.spec.settings.find_max_speed = true;  // a search of many runs cannot be filmed as one
+  std::string why;
+  EXPECT_FALSE(chooseVideo({&a, &limit}, CompareVideoSettings{}, &why));
+  EXPECT_NE(why.find("replayed"), std::string::npos) << why;
+}
+
+TEST(CompareVideoChoice, TheLabelSaysModeAndResult) {
+  RunRecord r = record("off-low", -2, calm);
+  r.result["cones_hit"] = 3;
+  r.result["entry_speed_kmh"] = 80.0;
+  r.result["pass"] = false;
+  EXPECT_EQ(videoLabel(r), "off-low: completed, 3 cones, entry speed 80.00 km/h, pass no");
+}
+
+CompareSettings tinyBatch(const fs::path& out, bool video) {
+  CompareSettings s;
+  s.manoeuvres = {"split-mu"};  // none and abs: two stops of a few seconds
+  s.quick = true;
+  s.jobs = 1;
+  s.out_dir = out.string();
+  s.lap_book = false;
+  s.progress = false;
+  s.print_tables = false;
+  s.plots = false;
+  s.mat_files = false;
+  s.video = video;
+  // Tiny frames: llvmpipe is slow and the point is the pipeline, not the picture.
+  s.video_settings.view.view_width = 160;
+  s.video_settings.view.view_height = 90;
+  s.video_settings.view.label_height = 20;
+  s.video_settings.view.fps = 10;
+  s.video_settings.view.msaa = 0;
+  s.video_settings.clip_s = 1;
+  return s;
+}
+
+TEST(CompareVideo, ATinyBatchWritesAPlayableSideBySideMp4ThatTheReportShows) {
+  REQUIRE_EGL_OR_SKIP();
+  const fs::path base = freshDir("batch");
+  std::ostringstream out, err;
+  TrackLibrary library;
+  const CompareSummary with = runCompare(tinyBatch(base / "with", true), library, runManoeuvre, out, err);
+  ASSERT_EQ(with.video_errors, 0) << err.str();
+  ASSERT_EQ(with.videos, 1) << err.str();
+  const fs::path mp4 = base / "with" / "videos" / "split-mu.mp4";
+  const render::VideoInfo info = render::readVideo(mp4.string());
+  EXPECT_EQ(info.width, 2 * 160);
+  EXPECT_EQ(info.height, 90 + 20);
+  EXPECT_EQ(info.frames, 10);  // 1 s at 10 frames/s, half-open
+  EXPECT_NEAR(info.fps, 10, 0.01);
+  // Not blank: the chase views differ from the label band's flat dark colour somewhere.
+  int bright = 0;
+  for (int x = 0; x < info.first.width; x += 4)
+    bright += info.first.pixelFromTop(x, 24)[2] > 100;  // the sky at the top of both views
+  EXPECT_GT(bright, 20);
+  const render::Image poster = render::readPng((base / "with" / "videos" / "split-mu.png").string());
+  EXPECT_EQ(poster.width, info.width);
+  EXPECT_EQ(poster.height, info.height);
+  const std::string html = slurp(base / "with" / "report.html");
+  EXPECT_NE(html.find("<video controls muted loop"), std::string::npos);
+  EXPECT_NE(html.find("src=\"videos/split-mu.mp4\""), std::string::npos);
+  EXPECT_NE(html.find("poster=\"videos/split-mu.png\""), std::string::npos);
+  for (const auto& e : fs::recursive_directory_iterator(base / "with"))
+    EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << e.path();
+
+  // The same batch again renders the same frames: the poster (a rendered frame, PNG) is the same
+  // bytes. (The MP4's bytes are not compared: libx264 through render::VideoWriter gave different
+  // streams for identical frames in about one run of four at 160x90, measured with `esplab
+  // capture`; that is the writer's, not this code's.) Without --video: the same results.json and
+  // a report with no video in it.
+  const CompareSummary again = runCompare(tinyBatch(base / "again", true), library, runManoeuvre, out, err);
+  ASSERT_EQ(again.videos, 1) << err.str();
+  EXPECT_EQ(render::readVideo((base / "again" / "videos" / "split-mu.mp4").string()).frames, info.frames);
+  EXPECT_TRUE(slurp(base / "with" / "videos" / "split-mu.png") == slurp(base / "again" / "videos" / "split-mu.png"))
+      << "the poster's bytes differ";
+  runCompare(tinyBatch(base / "without", false), library, runManoeuvre, out, err);
+  EXPECT_EQ(slurp(base / "with" / "results.json"), slurp(base / "without" / "results.json"));
+  EXPECT_FALSE(fs::exists(base / "without" / "videos"));
+  EXPECT_EQ(slurp(base / "without" / "report.html").find("<video"), std::string::npos);
+}
+
+TEST(CompareVideo, ASeriesManoeuvreGetsANoteNotAVideoAndNoError) {
+  // fmvss126 is 74 simulations per run: nothing to replay as one, so the report says so.
+  std::vector<RunRecord> records(2);
+  for (int i = 0; i < 2; ++i) {
+    records[size_t(i)].spec.settings.manoeuvre = "fmvss126";
+    records[size_t(i)].spec.settings.mode = i ? "off" : "normal";
+    records[size_t(i)].result = {{"completed", true}, {"state_hash", "1"}};
+  }
+  TrackLibrary library;
+  const VideoRef v = makeCompareVideo("fmvss126", {&records[0], &records[1]}, freshDir("series"), library,
+                                      CompareVideoSettings{});
+  EXPECT_TRUE(v.stem.empty());
+  EXPECT_FALSE(v.failed);
+  EXPECT_NE(v.error.find("replayed"), std::string::npos) << v.error;
+}
+
+}  // namespace
+}  // namespace game
