@@ -901,6 +901,16 @@ CompareSummary runCompare(const CompareSettings& settings, TrackLibrary& library
       for (const RunRecord& r : records)
         if (r.spec.settings.manoeuvre == info.name) group.push_back(&r);
       if (group.empty()) continue;
+      if (stop && stop->load()) {
+        // Ctrl-C between videos: the runs are all done and saved, so the folder is still
+        // written; the videos left are named, and --resume DIR --video makes them.
+        summary.interrupted = true;
+        VideoRef skipped;
+        skipped.manoeuvre = info.name;
+        skipped.error = "stopped (interrupted) before this video; make it with --resume " + summary.out_dir + " --video";
+        videos.push_back(std::move(skipped));
+        continue;
+      }
       const auto v0 = Clock::now();
       VideoRef v = makeCompareVideo(info.name, group, dir, library, settings.video_settings);
       const double v_wall = std::chrono::duration<double>(Clock::now() - v0).count();

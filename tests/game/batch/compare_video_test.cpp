@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -176,6 +177,27 @@ TEST(CompareVideo, ATinyBatchWritesAPlayableSideBySideMp4ThatTheReportShows) {
   EXPECT_EQ(slurp(base / "with" / "results.json"), slurp(base / "without" / "results.json"));
   EXPECT_FALSE(fs::exists(base / "without" / "videos"));
   EXPECT_EQ(slurp(base / "without" / "report.html").find("<video"), std::string::npos);
+}
+
+TEST(CompareVideo, ACtrlCAfterTheRunsSkipsTheVideosButKeepsTheFolder) {
+  REQUIRE_EGL_OR_SKIP();
+  const fs::path out = freshDir("stop");
+  std::atomic<bool> stop{false};
+  int runs = 0;
+  // The flag goes up as the last run ends, as a Ctrl-C in the video phase would find it.
+  const RunFunction run = [&](const RunSettings& rs, TrackLibrary& lib) {
+    RunResult r = runManoeuvre(rs, lib);
+    if (++runs == 2) stop = true;
+    return r;
+  };
+  std::ostringstream o, e;
+  TrackLibrary library;
+  const CompareSummary sum = runCompare(tinyBatch(out, true), library, run, o, e, &stop);
+  EXPECT_TRUE(sum.interrupted);
+  EXPECT_EQ(sum.videos, 0);
+  EXPECT_FALSE(fs::exists(out / "videos" / "split-mu.mp4"));
+  EXPECT_TRUE(fs::exists(out / "results.json"));
+  EXPECT_NE(slurp(out / "report.html").find("--resume"), std::string::npos);
 }
 
 TEST(CompareVideo, ASeriesManoeuvreGetsANoteNotAVideoAndNoError) {
