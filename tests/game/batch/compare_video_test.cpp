@@ -16,6 +16,10 @@
 #include "render/image_io.h"
 #include "render/video_writer.h"
 
+extern "C" {
+#include <libavformat/avformat.h>
+}
+
 namespace game {
 namespace {
 
@@ -33,6 +37,15 @@ std::string slurp(const fs::path& p) {
   std::stringstream ss;
   ss << in.rdbuf();
   return ss.str();
+}
+
+// Streams in a media file as libavformat sees it; -1 if it cannot open it.
+int streamCount(const fs::path& p) {
+  AVFormatContext* f = nullptr;
+  if (avformat_open_input(&f, p.c_str(), nullptr, nullptr) < 0) return -1;
+  const int n = avformat_find_stream_info(f, nullptr) < 0 ? -1 : int(f->nb_streams);
+  avformat_close_input(&f);
+  return n;
 }
 
 // As the render tests do (tests/render/egl_environment_test.cpp): without a headless EGL context
@@ -143,6 +156,7 @@ TEST(CompareVideo, ATinyBatchWritesAPlayableSideBySideMp4ThatTheReportShows) {
   ASSERT_EQ(with.video_errors, 0) << err.str();
   ASSERT_EQ(with.videos, 1) << err.str();
   const fs::path mp4 = base / "with" / "videos" / "split-mu.mp4";
+  EXPECT_EQ(streamCount(mp4), 1);  // one video stream, no audio
   const render::VideoInfo info = render::readVideo(mp4.string());
   EXPECT_EQ(info.width, 2 * 160);
   EXPECT_EQ(info.height, 90 + 20);
