@@ -50,17 +50,27 @@ std::optional<VideoChoice> chooseVideo(const std::vector<const RunRecord*>& runs
       if (!replayable(*runs[j]) || !sameConditions(runs[i]->spec.settings, runs[j]->spec.settings)) continue;
       const std::vector<TelemetrySample>& ta = runs[i]->telemetry;
       const std::vector<TelemetrySample>& tb = runs[j]->telemetry;
-      // Both traces are sampled at the batch's telemetry rate from the same start: index k is
-      // the same instant in both.
-      const size_t n = std::min(ta.size(), tb.size());
       const double dt = ta[1].time_s - ta[0].time_s;
       if (!(dt > 0)) continue;
+      // match[k]: b's first sample at or past a's distance at sample k (distance never falls);
+      // a's samples past b's last distance have no match and end the comparison.
+      std::vector<size_t> match;
+      for (size_t k = 0, m = 0; k < ta.size(); ++k) {
+        while (m < tb.size() && tb[m].distance_m < ta[k].distance_m) ++m;
+        if (m == tb.size()) break;
+        match.push_back(m);
+      }
+      const size_t n = match.size();
+      if (n == 0) continue;
       const size_t w = std::clamp<size_t>(size_t(std::llround(s.clip_s / dt)), 1, n);
       std::vector<double> d(n);
-      for (size_t k = 0; k < n; ++k)
-        d[k] = std::abs(ta[k].yaw_rate_radps - tb[k].yaw_rate_radps) / s.yaw_rate_scale_radps +
-               std::abs(ta[k].body_slip_deg - tb[k].body_slip_deg) / s.body_slip_scale_deg +
-               std::abs(ta[k].speed_kmh - tb[k].speed_kmh) / s.speed_scale_kmh;
+      for (size_t k = 0; k < n; ++k) {
+        const TelemetrySample& x = ta[k];
+        const TelemetrySample& y = tb[match[k]];
+        d[k] = std::abs(x.yaw_rate_radps - y.yaw_rate_radps) / s.yaw_rate_scale_radps +
+               std::abs(x.body_slip_deg - y.body_slip_deg) / s.body_slip_scale_deg +
+               std::abs(x.speed_kmh - y.speed_kmh) / s.speed_scale_kmh;
+      }
       // The clip-long window with the largest sum (a running sum; the first on a tie).
       double sum = 0;
       for (size_t k = 0; k < w; ++k) sum += d[k];
@@ -75,8 +85,9 @@ std::optional<VideoChoice> chooseVideo(const std::vector<const RunRecord*>& runs
         VideoChoice c;
         c.a = runs[i];
         c.b = runs[j];
-        c.from_s = std::max(0.0, ta[best_start].time_s);
-        c.to_s = c.from_s + s.clip_s;
+        c.from_a_s = std::max(0.0, ta[best_start].time_s);
+        c.from_b_s = std::max(0.0, tb[match[best_start]].time_s);
+        c.distance_m = ta[best_start].distance_m;
         c.score = score;
         best = c;
       }
@@ -141,12 +152,14 @@ VideoRef makeCompareVideo(const std::string& manoeuvre, const std::vector<const 
     views[size_t(i)].run.wall_limit_s = 0;
     views[size_t(i)].label = videoLabel(*pair[i]);
   }
+  views[0].from_s = c->from_a_s;
+  views[1].from_s = c->from_b_s;
   const std::string stem = "videos/" + manoeuvre;
   try {
     std::error_code ec;
     fs::create_directories(dir / "videos", ec);
     if (ec) throw render::RenderError("cannot create " + (dir / "videos").string() + ": " + ec.message());
-    const SideBySideOutcome o = writeSideBySide(views, c->from_s, c->to_s, (dir / (stem + ".mp4")).string(),
+    const SideBySideOutcome o = writeSideBySide(views, s.clip_s, (dir / (stem + ".mp4")).string(),
                                                 (dir / (stem + ".png")).string(), library, s.view);
     // Deterministic runs give the recorded final state again; anything else would film another run
     // than the table's row, so the files go.
@@ -162,9 +175,10 @@ VideoRef makeCompareVideo(const std::string& manoeuvre, const std::vector<const 
     return ref;
   }
   ref.stem = stem;
-  ref.caption = c->a->spec.label + " (left) and " + c->b->spec.label + " (right), " + fixed(c->from_s, 1) + "-" +
-                fixed(c->to_s, 1) + " s: the pair of modes and the " + fixed(s.clip_s, 0) +
-                " s in which they differ most (yaw rate, body slip, speed)";
+  ref.caption = c->a->spec.label + " (left, from " + fixed(c->from_a_s, 1) + " s) and " + c->b->spec.label +
+                " (right, from " + fixed(c->from_b_s, 1) + " s), " + fixed(s.clip_s, 0) + " s from " +
+                fixed(c->distance_m, 0) + " m driven: the two modes and the place where they differ most (yaw rate, " +
+                "body slip, speed at the same distance)";
   return ref;
 }
 

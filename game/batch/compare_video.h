@@ -5,12 +5,15 @@
 // The rule, written once here and nowhere else: two runs of a manoeuvre are a candidate pair when
 // they were driven under the same conditions and differ in the ESP mode only (same gear, driver
 // factor, speed, μ, track, car, laps; a limit search, a series manoeuvre or a run that threw or
-// hit the watchdog cannot be replayed and is no candidate). Their divergence at a telemetry sample
-// is
+// hit the watchdog cannot be replayed and is no candidate). The two are compared at the same
+// distance driven (each at its own time: a faster lap is compared with the slower one where that
+// reaches the same place, not where it is at the same moment); their divergence at each of the
+// first run's telemetry samples is
 //     d = |Δ yaw rate| / yaw_rate_scale + |Δ body slip| / body_slip_scale + |Δ speed| / speed_scale
-// and a pair's score is the largest mean of d over a clip_s window. The pair with the highest
-// score (the first in matrix order on a tie) is filmed, over that window: the seconds in which the
-// two modes look most different.
+// and a pair's score is the largest mean of d over a clip_s window of the first run. The pair with
+// the highest score (the first in matrix order on a tie) is filmed from the window's start, each
+// run from the moment it reaches that distance: the place where the two modes look most
+// different.
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -35,7 +38,9 @@ struct CompareVideoSettings {
 struct VideoChoice {
   const RunRecord* a = nullptr;  // the earlier of the two in matrix order
   const RunRecord* b = nullptr;
-  double from_s = 0, to_s = 0;   // the clip [s]
+  double from_a_s = 0;           // the clip's start in a's run [s]
+  double from_b_s = 0;           // where b reaches the same distance [s]
+  double distance_m = 0;         // the distance driven at the clip's start [m]
   double score = 0;              // mean divergence over the clip [-]
 };
 

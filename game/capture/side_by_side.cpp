@@ -68,12 +68,12 @@ void probeSideBySide(const SideBySideSettings& settings) {
   render::Hud hud;  // the fonts the labels and the HUD need
 }
 
-SideBySideOutcome writeSideBySide(const std::array<SideBySideView, 2>& views, double from_s, double to_s,
+SideBySideOutcome writeSideBySide(const std::array<SideBySideView, 2>& views, double clip_s,
                                   const std::string& video_path, const std::string& poster_path,
                                   TrackLibrary& library, const SideBySideSettings& s) {
   check(s);
-  if (!(to_s > from_s) || from_s < 0)
-    throw std::invalid_argument("side-by-side video: the clip needs 0 <= from < to");
+  if (!(clip_s > 0) || !(views[0].from_s >= 0) || !(views[1].from_s >= 0))
+    throw std::invalid_argument("side-by-side video: the clip needs a length > 0 and starts >= 0");
   const std::array<render::Image, 2> bands = {labelBand(views[0].label, s), labelBand(views[1].label, s)};
 
   CaptureRunSettings cs;
@@ -81,8 +81,8 @@ SideBySideOutcome writeSideBySide(const std::array<SideBySideView, 2>& views, do
   cs.render.camera.mode = s.camera;
   cs.render.draw_hud = s.hud;
   cs.fps = s.fps;
-  cs.from_s = from_s;
-  cs.to_s = to_s;
+  cs.from_s = views[0].from_s;
+  cs.to_s = views[0].from_s + clip_s;
   const int planned = plannedFrames(cs);
 
   render::Image frame;
@@ -123,6 +123,8 @@ SideBySideOutcome writeSideBySide(const std::array<SideBySideView, 2>& views, do
     emit(k < first.size() ? first[k] : first.back(), img);
     last_b = img;
   };
+  cs.from_s = views[1].from_s;
+  cs.to_s = views[1].from_s + clip_s;
   out.runs[1] = captureRun(views[1].run, library, cs).run;
   // The longer of the two sets the clip's length; the shorter holds its last frame.
   while (size_t(out.frames) < first.size()) emit(first[size_t(out.frames)], last_b);

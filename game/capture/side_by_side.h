@@ -12,8 +12,9 @@
 //   | A's chase view    | B's chase view    |   view_height
 //   |   with its HUD    |   with its HUD    |
 //   +-------------------+-------------------+
-// A run that ends before the clip does holds its last frame, so both halves show the same instant
-// until the shorter one stops.
+// Each view starts at its own time (from_s: e.g. where each car reaches the same place on the
+// track) and both run clip_s from there, so frame k shows view i at from_s[i] + k / fps. A run
+// that ends before its clip does holds its last frame.
 #include <array>
 #include <string>
 
@@ -38,6 +39,7 @@ struct SideBySideSettings {
 struct SideBySideView {
   RunSettings run;     // the run, exactly as the batch ran it
   std::string label;   // the band's text, e.g. "race-low: completed, 3 cones, 5.41 s"
+  double from_s = 0;   // this view's first frame [s of its run], >= 0
 };
 
 struct SideBySideOutcome {
@@ -49,10 +51,10 @@ struct SideBySideOutcome {
 };
 
 // Writes `video_path` (MP4, complete or absent: render::VideoWriter writes under a temporary name)
-// and `poster_path` (PNG of the clip's middle frame, atomic). Frames at from_s + k / fps < to_s.
+// and `poster_path` (PNG of the clip's middle frame, atomic). Frames at k / fps < clip_s.
 // Throws std::invalid_argument for bad settings or a clip past a run's end and render::RenderError
 // for EGL, fonts and files (each naming what failed).
-SideBySideOutcome writeSideBySide(const std::array<SideBySideView, 2>& views, double from_s, double to_s,
+SideBySideOutcome writeSideBySide(const std::array<SideBySideView, 2>& views, double clip_s,
                                   const std::string& video_path, const std::string& poster_path,
                                   TrackLibrary& library, const SideBySideSettings& settings = {});
 

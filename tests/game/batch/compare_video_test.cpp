@@ -74,6 +74,7 @@ RunRecord record(const std::string& mode, int gear, double (*yaw)(double)) {
     TelemetrySample t;
     t.time_s = 0.1 * k;
     t.speed_kmh = 80;
+    t.distance_m = 80 / 3.6 * t.time_s;
     t.yaw_rate_radps = yaw(t.time_s);
     r.telemetry.push_back(t);
   }
@@ -97,9 +98,32 @@ TEST(CompareVideoChoice, PicksTheMostDifferentPairAndTheSecondsTheyDifferMost) {
   // abs-tcs/race-low: 0.2 everywhere.
   EXPECT_EQ(choice->a, &a);
   EXPECT_EQ(choice->b, &c);
-  EXPECT_NEAR(choice->from_s, 6.0, 1e-9);
-  EXPECT_NEAR(choice->to_s, 8.0, 1e-9);
+  EXPECT_NEAR(choice->from_a_s, 6.0, 1e-9);
+  EXPECT_NEAR(choice->from_b_s, 6.0, 1e-9);
   EXPECT_NEAR(choice->score, 2.0, 1e-9);
+}
+
+TEST(CompareVideoChoice, RunsAreComparedAtTheSameDistanceEachAtItsOwnTime) {
+  // b drives the same path 1 s behind a, swerving where a swerved: at equal times they differ,
+  // at equal distances they do not; c never swerves.
+  RunRecord a = record("abs-tcs", -2, swerve), b = record("race-low", -2, calm), c = record("off-low", -2, calm);
+  for (TelemetrySample& t : b.telemetry) {
+    t.distance_m = std::max(0.0, 80 / 3.6 * (t.time_s - 1));
+    t.yaw_rate_radps = swerve(t.time_s - 1);
+  }
+  CompareVideoSettings s;
+  s.clip_s = 2;
+  const auto same = chooseVideo({&a, &b}, s);
+  ASSERT_TRUE(same);
+  EXPECT_LT(same->score, 0.2);  // the 0.1 s sampling steps at the swerve's edges, nothing more
+  const auto choice = chooseVideo({&a, &c}, s);
+  ASSERT_TRUE(choice);
+  EXPECT_NEAR(choice->from_a_s, 6.0, 1e-9);
+  EXPECT_NEAR(choice->from_b_s, 6.0, 1e-9);
+  b.telemetry.swap(c.telemetry);  // c is now b's trace: 1 s behind with the same swerve
+  const auto late = chooseVideo({&a, &c}, s);
+  ASSERT_TRUE(late);
+  EXPECT_LT(late->score, 0.2);
 }
 
 TEST(CompareVideoChoice, PairsOnlyRunsDrivenUnderTheSameConditions) {
