@@ -159,6 +159,9 @@ VideoRef makeCompareVideo(const std::string& manoeuvre, const std::vector<const 
     std::error_code ec;
     fs::create_directories(dir / "videos", ec);
     if (ec) throw render::RenderError("cannot create " + (dir / "videos").string() + ": " + ec.message());
+    // A batch killed mid-video leaves render::VideoWriter's temporary (.<name>.mp4.part): never a
+    // result, so the next video of this manoeuvre clears it.
+    fs::remove(dir / "videos" / ("." + manoeuvre + ".mp4.part"), ec);
     const SideBySideOutcome o = writeSideBySide(views, s.clip_s, (dir / (stem + ".mp4")).string(),
                                                 (dir / (stem + ".png")).string(), library, s.view);
     // Deterministic runs give the recorded final state again; anything else would film another run
