@@ -122,12 +122,16 @@ double Vehicle::roadWheelAngle(double steer_wheel_rad) const {
 }
 
 void Vehicle::updateVehicle(btScalar step) {
-  if (car_.tire_model == "bullet_stock")
+  StepClock clock(profile_);
+  if (car_.tire_model == "bullet_stock") {
     updateStock(step);
-  else
-    updateCustom(step);
+    clock.lap(&StepProfile::wheels_s);
+  } else {
+    updateCustom(step, clock);
+  }
   updateState(step);
   updateTerrainContact();
+  clock.lap(&StepProfile::state_s);
 }
 
 // Bullet tests the chassis box against every terrain triangle under it whenever the pair is
@@ -153,7 +157,7 @@ void Vehicle::updateTerrainContact() {
       proxy, world_.dynamics().getDispatcher());
 }
 
-void Vehicle::updateCustom(double h) {
+void Vehicle::updateCustom(double h, StepClock& clock) {
   btRigidBody* chassis = getRigidBody();
   const btTransform& tr = chassis->getCenterOfMassTransform();
   const btMatrix3x3& basis = tr.getBasis();
@@ -177,6 +181,7 @@ void Vehicle::updateCustom(double h) {
     filtered += (raw - filtered) * (1 - std::exp(-h / kWheelHopLag_s));
     length[size_t(i)] = filtered;
   }
+  clock.lap(&StepProfile::rays_s);
   for (int i = 0; i < 4; ++i) {
     const size_t k = size_t(i);
     const AxleSettings& ax = axle(i);
@@ -205,6 +210,8 @@ void Vehicle::updateCustom(double h) {
     compression_force[l] += f;
     compression_force[r] -= f;
   }
+
+  clock.lap(&StepProfile::suspension_s);
 
   // Tyre forces from the transient slip states, applied at the contact points.
   std::array<double, 4> fx{}, fz{};
@@ -287,6 +294,8 @@ void Vehicle::updateCustom(double h) {
   for (size_t k = 0; k < 4; ++k)
     if (state_.wheels[k].in_contact) chassis->applyImpulse(forces[k] * h, arms[k]);
 
+  clock.lap(&StepProfile::tyres_s);
+
   // Aerodynamics: drag against the air speed, lift split onto the axles.
   {
     const btVector3 vel = chassis->getLinearVelocity();
@@ -356,6 +365,7 @@ void Vehicle::updateCustom(double h) {
     w.m_rotation += w.m_deltaRotation;
   }
   first_step_ = false;
+  clock.lap(&StepProfile::wheels_s);
 }
 
 // Bullet's own friction model as shipped (no wheel spin state: it cannot lock or spin a wheel).

@@ -14,6 +14,7 @@
 
 #include "physics/car_settings.h"
 #include "physics/drivetrain.h"
+#include "physics/step_profile.h"
 #include "physics/tire.h"
 #include "physics/vehicle_state.h"
 #include "physics/world.h"
@@ -42,6 +43,8 @@ class Vehicle : private ChassisParts, private btRaycastVehicle {
   Vehicle& operator=(const Vehicle&) = delete;
 
   void setControls(const VehicleControls& c) { controls_ = c; }
+  // Times each part of every later update into `profile` (not owned; nullptr: no timing).
+  void setProfile(StepProfile* profile) { profile_ = profile; }
   const VehicleControls& controls() const { return controls_; }
   void updateVehicle(btScalar step) override;
   // The chassis body (tests move it; the world steps it).
@@ -62,7 +65,7 @@ class Vehicle : private ChassisParts, private btRaycastVehicle {
   std::string health() const;
 
  private:
-  void updateCustom(double h);
+  void updateCustom(double h, StepClock& clock);
   void updateStock(double h);
   void updateState(double h);
   void updateTerrainContact();
@@ -88,6 +91,7 @@ class Vehicle : private ChassisParts, private btRaycastVehicle {
   btVector3 prev_velocity_{0, 0, 0};
   bool first_step_ = true;
   bool terrain_contact_ = true;  // chassis-terrain collision pair enabled
+  StepProfile* profile_ = nullptr;
 };
 
 }  // namespace physics

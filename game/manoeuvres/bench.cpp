@@ -4,6 +4,8 @@
 #include <cmath>
 #include <memory>
 
+#include "game/manoeuvres/manoeuvres.h"
+#include "game/manoeuvres/track_library.h"
 #include "physics/car_settings.h"
 #include "physics/vehicle.h"
 #include "physics/world.h"
@@ -104,6 +106,16 @@ BenchResult runBench(const BenchSettings& s) {
   r.vehicle_step_us = 1e6 * t_ours / r.steps;
   r.stock_step_us = 1e6 * t_stock / r.steps;
   r.ratio = r.vehicle_step_us / r.stock_step_us;
+  if (s.parts) {
+    TrackLibrary library;
+    RunSettings rs;
+    rs.manoeuvre = s.parts_manoeuvre;
+    rs.mode = s.parts_mode;
+    rs.profile = &r.parts;
+    const RunResult run = runManoeuvre(rs, library);
+    r.parts_simulated_s = double(r.parts.ticks) * rs.step_s;
+    r.parts_wall_s = run.wall_s - run.setup_s;
+  }
   return r;
 }
 

@@ -6,6 +6,10 @@
 
 #include "game/sim/run_result.h"
 
+namespace physics {
+struct StepProfile;
+}
+
 namespace esp {
 struct ModeSettings;
 }
@@ -40,6 +44,8 @@ struct RunSettings {
   // saying so. The simulated-time limit is the manoeuvre's own (maxTime_s); this one catches a
   // run that crawls, e.g. hundreds of knocked cones in contact at once.
   double wall_limit_s = 0;
+  // Set: time every tick part by part into it (`esplab bench`; not owned). The run is the same.
+  physics::StepProfile* profile = nullptr;
 };
 
 // Runs one manoeuvre, building tracks through `library` (shared by every run of a process).

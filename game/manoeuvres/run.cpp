@@ -123,6 +123,7 @@ RunResult runOnce(const ManoeuvreInfo& info, const RunSettings& rs, TrackLibrary
   r.mode_hash = header.mode_hash;
 
   Simulation sim(setup);
+  sim.setProfile(rs.profile);
   r.setup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double max_time_s = manoeuvre->maxTime_s(c);
   // A replay lasts as long as its log; a recording of a device as long as its events (the run
@@ -146,7 +147,9 @@ RunResult runOnce(const ManoeuvreInfo& info, const RunSettings& rs, TrackLibrary
       timed_out = false;
       break;
     }
+    physics::StepClock driver_clock(rs.profile);
     const input::DriverCommand cmd = driver.command(sim.view());
+    driver_clock.lap(&physics::StepProfile::driver_s);
     if (!sim.step(cmd)) {
       if (hooks.after_tick) hooks.after_tick(sim);  // the last tick (the failure) is seen too
       timed_out = false;

@@ -127,14 +127,19 @@ bool Simulation::step(const input::DriverCommand& raw) {
     dt.requestGear(c.gear);
     last_gear_request_ = c.gear;
   }
+  physics::StepClock clock(profile_);
   const esp::ActuatorDemand& d = controller_->update(sensorFrame(c));
+  clock.lap(&physics::StepProfile::esp_s);
   physics::VehicleControls vc;
   vc.steer_wheel_rad = c.steer_wheel_rad;
   vc.throttle = d.accel_pedal;
   vc.clutch = c.clutch;
   for (int i = 0; i < 4; ++i) vc.brake[size_t(i)] = d.wheelBrake(i, c.brake);
   vehicle_->setControls(vc);
+  clock.lap(&physics::StepProfile::bookkeeping_s);
   world_->step();
+  clock.lap(&physics::StepProfile::world_step_s);
+  if (profile_) ++profile_->ticks;
 
   const auto& s = vehicle_->state();
   failure_ = vehicle_->health();
@@ -168,6 +173,7 @@ bool Simulation::step(const input::DriverCommand& raw) {
   metrics_started_ = true;
 
   if (telemetry_every_ > 0 && world_->tick() % telemetry_every_ == 0) record(c, d);
+  clock.lap(&physics::StepProfile::bookkeeping_s);
   return failure_.empty();
 }
 

@@ -44,6 +44,12 @@ class Simulation {
 
   // One tick with the driver's command. Returns false once the run has failed (blow-up).
   bool step(const input::DriverCommand& command);
+  // Times every later tick part by part into `profile` (not owned; nullptr: no timing).
+  void setProfile(physics::StepProfile* profile) {
+    profile_ = profile;
+    vehicle_->setProfile(profile);
+  }
+  physics::StepProfile* profile() const { return profile_; }
 
   // Switch the ESP mode while driving: the controller takes `mode` at the start of the next
   // step(), so the switch falls on a tick boundary and a run with the same commands and the same
@@ -103,6 +109,7 @@ class Simulation {
   bool spun_ = false;
   int last_gear_request_ = 1;
   std::optional<esp::ModeSettings> pending_mode_;  // applied at the next tick boundary
+  physics::StepProfile* profile_ = nullptr;
 };
 
 // FNV-1a of a text [hex]: fileHash of a file with this content.
