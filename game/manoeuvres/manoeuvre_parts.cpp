@@ -20,6 +20,19 @@ std::unique_ptr<PathDriver> pathDriver(const RunContext& c, std::vector<PathPoin
                                       units::degToRad(c.car.steering.max_road_wheel_deg));
 }
 
+LimitDriverSettings limitDriverSettings(const RunContext& c) {
+  LimitDriverSettings d;
+  d.aggressiveness = c.settings.aggressiveness;
+  d.mu = c.mu;
+  return d;
+}
+
+std::unique_ptr<LimitDriver> limitDriver(const RunContext& c, std::vector<PathPoint> path, bool closed,
+                                         const LimitDriverSettings& d) {
+  return std::make_unique<LimitDriver>(std::move(path), closed, d, SingleTrackModel::fromCar(c.car, d.mu),
+                                       c.car.steering.ratio, units::degToRad(c.car.steering.max_road_wheel_deg));
+}
+
 std::unique_ptr<LaneKeepingDriver> laneKeeper(const RunContext& c, LaneKeepingDriver::Pedals pedals, std::string name) {
   PathDriverSettings d = driverSettings(c);
   d.aggressiveness = 1.0;

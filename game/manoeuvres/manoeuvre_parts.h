@@ -8,6 +8,7 @@
 
 #include "game/manoeuvres/manoeuvre.h"
 #include "game/sim/drivers.h"
+#include "game/sim/limit_driver.h"
 #include "tracks/track.h"
 
 namespace game {
@@ -16,6 +17,11 @@ namespace game {
 PathDriverSettings driverSettings(const RunContext& c);
 std::unique_ptr<PathDriver> pathDriver(const RunContext& c, std::vector<PathPoint> path, bool closed,
                                        const PathDriverSettings& d);
+// The limit driver (issue 13) for this run: its settings, and the driver on `path` (whose
+// speed_limit_mps is the profile it drives) with the car's single-track model at the run's μ.
+LimitDriverSettings limitDriverSettings(const RunContext& c);
+std::unique_ptr<LimitDriver> limitDriver(const RunContext& c, std::vector<PathPoint> path, bool closed,
+                                         const LimitDriverSettings& d);
 // Track, car, mode, step and telemetry rate from the context; the track's start pose.
 SimulationSetup baseSetup(const RunContext& c);
 

@@ -29,7 +29,21 @@ class Race : public Manoeuvre {
     const std::string car_path = c.settings.car.empty() ? physics::defaultCarPath() : c.settings.car;
     const auto envelope = c.library.lapBoundEnvelope(c.car, fileHash(car_path), c.mu);
     qss_lap_s_ = lineLapBound(*line, c.track->isClosed(), *envelope).lap_s;
-    return pathDriver(c, PathDriver::fromLine(*line), true, driverSettings(c));
+    // The driver's speed profile: the same bound with the envelope scaled by aggressiveness
+    // (1 = at the envelope, < 1 leaves margin, > 1 asks for more than the tyres give), handed to
+    // the driver as data.
+    const double a = c.settings.aggressiveness;
+    Envelope asked = *envelope;
+    for (EnvelopeRow& row : asked.rows) {
+      row.lat_max_mps2 *= a;
+      row.brake_max_mps2 *= a;
+      row.accel_max_mps2 *= a;
+    }
+    const QssResult profile = lineLapBound(*line, c.track->isClosed(), asked);
+    std::vector<PathPoint> path = PathDriver::fromLine(*line);
+    for (size_t i = 0; i < path.size() && i < profile.speed_mps.size(); ++i)
+      path[i].speed_limit_mps = profile.speed_mps[i];
+    return limitDriver(c, std::move(path), true, limitDriverSettings(c));
   }
   double maxTime_s(const RunContext&) const override { return kLapTimeAllowance_s * laps_ + 30; }
   bool done(const Simulation& s) const override {
