@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <utility>
 
 #include "common/units.h"
@@ -114,6 +116,20 @@ LimitDriver::LimitDriver(std::vector<PathPoint> path, bool closed, const LimitDr
       steering_ratio_(steering_ratio),
       max_road_wheel_rad_(max_road_wheel_rad) {
   path_length_ = path_.empty() ? 0 : path_.back().s_m;
+  auto env = [](const char* k, double& v) {  // DEBUG-REMOVE
+    if (const char* e = std::getenv(k)) v = std::atof(e);
+  };
+  env("LD_XLA", s_.lookahead_m);
+  env("LD_XLAT", s_.lookahead_time_s);
+  env("LD_KP", s_.lateral_gain_radpm);
+  env("LD_FF", s_.feedforward_preview_s);
+  env("LD_CAP", s_.front_slip_limit_ratio);
+  env("LD_US", s_.understeer_slowdown_per_rad);
+  env("LD_OFF", s_.offline_slowdown_per_m);
+  env("LD_DELAY", s_.reaction_delay_s);
+  env("LD_LEAD", s_.speed_lead_s);
+  env("LD_SG", s_.speed_accel_gain_ps);
+  env("LD_TR", s_.throttle_rise_per_s);
 }
 
 double LimitDriver::gap(int a, int b) const {
@@ -170,6 +186,12 @@ LimitDriver::Frenet LimitDriver::locate(double x, double y) {
   f.index = i;
   // Project on the segment after the nearest sample, or the one before it if the car is behind.
   auto seg = [&](int a, int b, double& t, double& e, double& hd) {
+    // A closed line may repeat its first sample as its last: that segment has no direction, so
+    // the one before it stands in.
+    if (closed_ && b == 0 && gap(a, b) < 1e-3) {
+      b = a;
+      a = (a + n - 1) % n;
+    }
     const PathPoint &pa = path_[size_t(a)], &pb = path_[size_t(b)];
     const double dx = pb.x_m - pa.x_m, dy = pb.y_m - pa.y_m;
     const double l2 = std::max(1e-12, dx * dx + dy * dy), l = std::sqrt(l2);
@@ -274,6 +296,16 @@ input::DriverCommand LimitDriver::command(const DriverView& view) {
       std::clamp((std::abs(r) - 0.8 * std::abs(r_ref)) / (0.2 * std::abs(r_ref) + 0.05), 0.0, 1.0);
   const double beta_cs = tail_out && speed > 3 ? beta_excess * rotation : 0.0;
   road += s_.countersteer_beta_ratio * beta_cs - s_.countersteer_yaw_s * std::copysign(yaw_excess_mag, yaw_excess);
+  double push = 0;  // steering asked beyond the front's limit [rad]
+  // The front slip angle the command gives, α_f = δ − (β + a·r/v), kept within the limit: the
+  // driver feels the wheel go light past the front tyres' peak.
+  if (s_.front_slip_limit_ratio > 0 && speed > 5 && !m_.alpha_front_rad.empty()) {
+    const double course_front = beta + m_.cog_to_front_m * r / speed;
+    const double cap = s_.front_slip_limit_ratio * m_.alpha_front_rad.back();
+    const double capped = std::clamp(road, course_front - cap, course_front + cap);
+    push = std::abs(road - capped);
+    road = capped;
+  }
   if (lost) road = std::copysign(max_road_wheel_rad_, beta);
   road = std::clamp(road, -max_road_wheel_rad_, max_road_wheel_rad_);
 
@@ -284,6 +316,9 @@ input::DriverCommand LimitDriver::command(const DriverView& view) {
   const double rate = s_.steer_rate_limit_degps * kPi / 180 * h;
   steer_ += std::clamp(wanted - steer_, -rate, rate);
   c.steer_wheel_rad = steer_;
+  if (std::getenv("ESPLAB_DRIVER_DEBUG") && view.tick % 20 == 0)  // DEBUG-REMOVE
+    std::fprintf(stderr, "D %.2f %.1f %.3f %.3f %.4f %.3f %.3f %.3f %.3f %.3f %.3f\n", view.time_s, path_[size_t(i)].s_m + f.s_m,
+                 f.e_m, dpsi, kappa_ff, road, speed, ahead(i, f.s_m, speed_of), push, beta, v.ay_mps2);
 
   // Speed: the profile a little ahead, its acceleration there as feedforward (v dv/ds over ±2 m),
   // and the speed error as feedback.
@@ -292,7 +327,10 @@ input::DriverCommand LimitDriver::command(const DriverView& view) {
   if (s_.fixed_speed_mps > 0) {
     target = s_.fixed_speed_mps;
   } else {
-    target = ahead(i, lead, speed_of);
+    target = ahead(i, lead, speed_of) *
+             std::max(s_.understeer_min_speed_ratio,
+                      1.0 - s_.understeer_slowdown_per_rad * push -
+                          s_.offline_slowdown_per_m * std::max(0.0, std::abs(f.e_m) - s_.offline_deadband_m));
     const double v1 = ahead(i, lead - 2, speed_of), v2 = ahead(i, lead + 2, speed_of);
     a_ff = (v2 * v2 - v1 * v1) / 8;
   }

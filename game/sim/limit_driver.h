@@ -57,11 +57,24 @@ struct LimitDriverSettings {
   double mu = 1.0;                  // friction the driver expects [-]
   // Steering.
   double feedforward_preview_s = 0.12;  // curvature read this far ahead: the steering's and tyres' lag [s]
-  double lookahead_m = 12.0;        // x_la: the heading error is projected this far ahead [m]
+  double lookahead_m = 20.0;        // x_la: the heading error is projected this far ahead [m]
   double lookahead_time_s = 0.0;    // ... plus this many seconds of speed [s]
-  double lateral_gain_radpm = 0.05; // k_p: road-wheel angle per metre of projected error [rad/m]
+  double lateral_gain_radpm = 0.065; // k_p: road-wheel angle per metre of projected error [rad/m]
   double steer_rate_limit_degps = 800;  // fastest a person turns the wheel (steering wheel) [deg/s]
   double reaction_delay_s = 0.03;   // between seeing and steering [s]
+  // The front axle's slip angle is kept within this multiple of its peak (the model's, at static
+  // load): steering further only slides the front tyres, so a driver does not wind on lock past
+  // the point where the wheel goes light [-]. 0 disables the limit.
+  double front_slip_limit_ratio = 1.3;
+  // Understeer: when the steering the laws ask for is past that limit, the front is saturated
+  // and the line cannot be held at this speed; the driver lowers the speed he aims for by this
+  // share per radian asked beyond the limit, down to understeer_min_speed_ratio of the profile.
+  double understeer_slowdown_per_rad = 3.0;  // [1/rad]
+  double understeer_min_speed_ratio = 0.7;   // [-]
+  // Off the line by more than offline_deadband_m the driver aims for a lower speed, by this share
+  // per metre beyond it: rejoining the line asks for more curvature than the line's own [1/m].
+  double offline_slowdown_per_m = 0.05;
+  double offline_deadband_m = 0.5;           // [m]
   // Speed.
   double speed_lead_s = 0.25;       // the profile is read this far ahead (pedal and brake lag) [s]
   double speed_gain = 0.5;          // pedal per m/s of speed error [1/(m/s)]
