@@ -6,6 +6,7 @@
 // may lie in any orientation.
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <functional>
 #include <map>
 #include <stdexcept>
@@ -30,6 +31,9 @@ constexpr double kLaneMargin_m = 0.10;
 constexpr double kConeAlongside_m = 1.0;
 constexpr double kConePreview_s = 0.35;
 constexpr double kConeMinPreview_m = 3.0;
+// The limit driver's look-ahead through a cone course [m]: shorter than on a circuit (20 m), the
+// lanes ask for their offset within 13.5 m.
+constexpr double kConeLookahead_m = 10.0;
 
 struct Lane {
   std::string name;              // "entry", "side", "exit"
@@ -197,16 +201,31 @@ class ConeCourse : public Manoeuvre {
           },
           frame_);
     }
-    PathDriverSettings d = driverSettings(c);
     const double a = c.settings.aggressiveness;
+    if (std::getenv("ESPLAB_OLD_CONE_DRIVER")) {  // DEBUG-REMOVE
+      PathDriverSettings d = driverSettings(c);
+      d.fixed_speed_mps = entry_kmh_ / 3.6;
+      d.gear = 3;
+      d.preview_time_s = kConePreview_s / std::max(0.3, a);
+      d.min_preview_m = kConeMinPreview_m;
+      d.steer_rate_limit_degps = 800 * a;
+      d.throttle_off_after = lane_;  // ISO 3888-2: throttle released at the entry gate
+      d.throttle_off_s_m = course_start_;
+      return pathDriver(c, std::move(path), false, d);
+    }
+    // The limit driver on the course's path at the entry speed: its feedforward turns in for the
+    // path's curvature ahead of the car (early turn-in) and its countersteer comes from the same
+    // single-track model, so the course is driven as planned rather than chased.
+    LimitDriverSettings d = limitDriverSettings(c);
     d.fixed_speed_mps = entry_kmh_ / 3.6;
     d.gear = 3;
-    d.preview_time_s = kConePreview_s / std::max(0.3, a);
-    d.min_preview_m = kConeMinPreview_m;
+    d.lookahead_m = kConeLookahead_m;
     d.steer_rate_limit_degps = 800 * a;
     d.throttle_off_after = lane_;  // ISO 3888-2: throttle released at the entry gate
     d.throttle_off_s_m = course_start_;
-    return pathDriver(c, std::move(path), false, d);
+    d.offline_slowdown_per_m = 0;  // the speed is the test's, not the driver's
+    d.understeer_slowdown_per_rad = 0;
+    return limitDriver(c, std::move(path), false, d);
   }
 
   // Time to coast from the start to past the course at half the entry speed, and some.

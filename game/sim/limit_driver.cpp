@@ -130,6 +130,7 @@ LimitDriver::LimitDriver(std::vector<PathPoint> path, bool closed, const LimitDr
   env("LD_LEAD", s_.speed_lead_s);
   env("LD_SG", s_.speed_accel_gain_ps);
   env("LD_TR", s_.throttle_rise_per_s);
+  env("LD_RATE", s_.steer_rate_limit_degps);
 }
 
 double LimitDriver::gap(int a, int b) const {
