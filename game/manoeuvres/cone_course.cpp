@@ -6,7 +6,6 @@
 // may lie in any orientation.
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <functional>
 #include <map>
 #include <stdexcept>
@@ -25,14 +24,12 @@ constexpr double kRunOut_m = 60;          // the run ends this far past the last
 // half the body's length). The centre keeps to a lane only between the lane's first and last
 // cones: the body's ends may reach over a gate while the car yaws into the next lane (keeping
 // the whole body inside the lane's x range cost 4 km/h of pass speed), and the cones themselves
-// judge the body. The driver's preview through a cone course [s], and at least [m]: shorter
-// than on a road, the cones ask for precision at low speed.
+// judge the body.
 constexpr double kLaneMargin_m = 0.10;
 constexpr double kConeAlongside_m = 1.0;
-constexpr double kConePreview_s = 0.35;
-constexpr double kConeMinPreview_m = 3.0;
 // The limit driver's look-ahead through a cone course [m]: shorter than on a circuit (20 m), the
-// lanes ask for their offset within 13.5 m.
+// lanes ask for their offset within 13.5 m. A first choice, not a tuned value: on dry at 72, 75
+// and 78 km/h neither 6 m nor 16 m passed where 10 m failed.
 constexpr double kConeLookahead_m = 10.0;
 
 struct Lane {
@@ -202,17 +199,6 @@ class ConeCourse : public Manoeuvre {
           frame_);
     }
     const double a = c.settings.aggressiveness;
-    if (std::getenv("ESPLAB_OLD_CONE_DRIVER")) {  // DEBUG-REMOVE
-      PathDriverSettings d = driverSettings(c);
-      d.fixed_speed_mps = entry_kmh_ / 3.6;
-      d.gear = 3;
-      d.preview_time_s = kConePreview_s / std::max(0.3, a);
-      d.min_preview_m = kConeMinPreview_m;
-      d.steer_rate_limit_degps = 800 * a;
-      d.throttle_off_after = lane_;  // ISO 3888-2: throttle released at the entry gate
-      d.throttle_off_s_m = course_start_;
-      return pathDriver(c, std::move(path), false, d);
-    }
     // The limit driver on the course's path at the entry speed: its feedforward turns in for the
     // path's curvature ahead of the car (early turn-in) and its countersteer comes from the same
     // single-track model, so the course is driven as planned rather than chased.

@@ -2,8 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <utility>
 
 #include "common/units.h"
@@ -116,21 +114,6 @@ LimitDriver::LimitDriver(std::vector<PathPoint> path, bool closed, const LimitDr
       steering_ratio_(steering_ratio),
       max_road_wheel_rad_(max_road_wheel_rad) {
   path_length_ = path_.empty() ? 0 : path_.back().s_m;
-  auto env = [](const char* k, double& v) {  // DEBUG-REMOVE
-    if (const char* e = std::getenv(k)) v = std::atof(e);
-  };
-  env("LD_XLA", s_.lookahead_m);
-  env("LD_XLAT", s_.lookahead_time_s);
-  env("LD_KP", s_.lateral_gain_radpm);
-  env("LD_FF", s_.feedforward_preview_s);
-  env("LD_CAP", s_.front_slip_limit_ratio);
-  env("LD_US", s_.understeer_slowdown_per_rad);
-  env("LD_OFF", s_.offline_slowdown_per_m);
-  env("LD_DELAY", s_.reaction_delay_s);
-  env("LD_LEAD", s_.speed_lead_s);
-  env("LD_SG", s_.speed_accel_gain_ps);
-  env("LD_TR", s_.throttle_rise_per_s);
-  env("LD_RATE", s_.steer_rate_limit_degps);
 }
 
 double LimitDriver::gap(int a, int b) const {
@@ -225,8 +208,11 @@ LimitDriver::Frenet LimitDriver::locate(double x, double y) {
   f.index = a;
   f.s_m = t * gap(a, b);  // distance past sample a
   f.e_m = e;
-  f.heading_rad = hd;
   f.curvature_1pm = pa.curvature_1pm + t * (pb.curvature_1pm - pa.curvature_1pm);
+  // The chord's direction is the path's heading at the chord's middle; at the projection point
+  // it is turned by κ·(t − ½)·length (on a 0.5 m sampled 100 m circle half a sample is 2.5 mrad,
+  // which the 20 m look-ahead would read as 5 cm of error).
+  f.heading_rad = hd + f.curvature_1pm * (t - 0.5) * gap(a, b);
   return f;
 }
 
@@ -317,9 +303,6 @@ input::DriverCommand LimitDriver::command(const DriverView& view) {
   const double rate = s_.steer_rate_limit_degps * kPi / 180 * h;
   steer_ += std::clamp(wanted - steer_, -rate, rate);
   c.steer_wheel_rad = steer_;
-  if (std::getenv("ESPLAB_DRIVER_DEBUG") && view.tick % 20 == 0)  // DEBUG-REMOVE
-    std::fprintf(stderr, "D %.2f %.1f %.3f %.3f %.4f %.3f %.3f %.3f %.3f %.3f %.3f\n", view.time_s, path_[size_t(i)].s_m + f.s_m,
-                 f.e_m, dpsi, kappa_ff, road, speed, ahead(i, f.s_m, speed_of), push, beta, v.ay_mps2);
 
   // Speed: the profile a little ahead, its acceleration there as feedforward (v dv/ds over ±2 m),
   // and the speed error as feedback.

@@ -129,8 +129,9 @@ TEST(Cli, RunStoresItsLapsInTheLapBook) {
   ASSERT_EQ(j["best_laps"].size(), 1u) << laps.output;
   EXPECT_EQ(j["best_laps"][0]["track"], "race");
   EXPECT_EQ(j["best_laps"][0]["mode"], "race");
-  // A race lap is about 91 s (README "What the numbers are"); a lap that was stored at all.
-  EXPECT_NEAR(j["best_laps"][0]["lap_s"].get<double>(), 91, 5);
+  // A race lap is about 86 s with the limit driver of issue 13 (91 s with the path driver before
+  // it; README "What the numbers are"); a lap that was stored at all.
+  EXPECT_NEAR(j["best_laps"][0]["lap_s"].get<double>(), 86, 5);
 }
 
 TEST(Cli, RunWithNoLapBookLeavesTheBookAlone) {

@@ -15,7 +15,9 @@ namespace {
 // Brake stop: issue 14 (abs2), the ABS law's valve timing, thresholds and the speed reference's pitch
 // correction move it (snow, 2nd gear: 101.4 m instead of 109.9 m).
 constexpr uint64_t kBrakeStopHash = 10625306245312414791ull;
-constexpr uint64_t kRaceStintHash = 13095620182149432219ull;
+// Race stint: issue 13's limit driver (single-track feedforward + look-ahead feedback, the QSS
+// profile as its speed target) replaced the path driver on the race track (was 13095620182149432219).
+constexpr uint64_t kRaceStintHash = 15527237368174462847ull;
 
 TEST(Golden, BrakeStopStateHash) {
   game::TrackLibrary fresh;

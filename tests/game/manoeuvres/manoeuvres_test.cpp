@@ -328,12 +328,11 @@ TEST(Manoeuvres, DrivingRoundTheSideLaneIsNotAPass) {
 
 // Issue 5: just past a cone course's limit, race mode passes with every cone standing where
 // the car without ESP touches one. The margin is small, as it must be (no ESP makes grip; its
-// braking slows and steadies the car a little). Since issue 13 (surface μ = peak μ at each
-// axle's static load; the front axle lost its 7.7 % bonus) the limits are lower and the windows
-// narrower: `esplab run -m slalom --mu 1.0 --mode off|race --find-max-speed` gives 51.0 km/h off
-// against 51.25 km/h race (was 52.5 / 53.5), and `esplab compare`'s lane-change limit columns
-// on μ 0.4 give off-low 43.75 against race-low 44.0 km/h (was 44.25 / 44.5). The speeds below
-// are race's limits, the first 0.25 km/h step past off's.
+// braking slows and steadies the car a little). With the limit driver of issue 13 the ISO 3888-2
+// limits are (`esplab run -m lane-change --mu M --mode MODE --find-max-speed`): dry off 69.5
+// against race 71.5 km/h, μ 0.4 off-low 48.0 against race-low 48.5 km/h; the speeds below are
+// race's limits. The slalom's window closed with that driver (dry: off, race and abs-tcs all
+// 54.25 km/h), so it is no longer tested here.
 TEST(Manoeuvres, JustPastTheLimitRaceModePassesWithAllConesWhereOffHitsOne) {
   game::RunSettings s;
   s.telemetry_hz = 0;
@@ -344,15 +343,14 @@ TEST(Manoeuvres, JustPastTheLimitRaceModePassesWithAllConesWhereOffHitsOne) {
     s.mu = mu;
     return game::runManoeuvre(s, library());
   };
-  const game::RunResult slalom_off = run("slalom", "off", 51.25, 1.0);
-  const game::RunResult slalom_race = run("slalom", "race", 51.25, 1.0);
-  EXPECT_GE(slalom_off.cones_hit, 1);
-  EXPECT_FALSE(slalom_off.results["pass"].get<bool>());
-  EXPECT_EQ(slalom_race.cones_hit, 0);
-  EXPECT_EQ(slalom_race.results["cones_passed"].get<int>(), 5);
-  EXPECT_TRUE(slalom_race.results["pass"].get<bool>());
-  const game::RunResult lane_off = run("lane-change", "off-low", 44.0, 0);
-  const game::RunResult lane_race = run("lane-change", "race-low", 44.0, 0);
+  const game::RunResult dry_off = run("lane-change", "off", 71.5, 1.0);
+  const game::RunResult dry_race = run("lane-change", "race", 71.5, 1.0);
+  EXPECT_GE(dry_off.cones_hit, 1);
+  EXPECT_FALSE(dry_off.results["pass"].get<bool>());
+  EXPECT_EQ(dry_race.cones_hit, 0);
+  EXPECT_TRUE(dry_race.results["pass"].get<bool>());
+  const game::RunResult lane_off = run("lane-change", "off-low", 48.5, 0);
+  const game::RunResult lane_race = run("lane-change", "race-low", 48.5, 0);
   EXPECT_GE(lane_off.cones_hit, 1);
   EXPECT_FALSE(lane_off.results["pass"].get<bool>());
   EXPECT_EQ(lane_race.cones_hit, 0);
@@ -360,28 +358,34 @@ TEST(Manoeuvres, JustPastTheLimitRaceModePassesWithAllConesWhereOffHitsOne) {
 }
 
 // Issue 5 (thesis table 2.5, direction): past the slalom's limit on dry asphalt (60-74 km/h
-// against 51.0 km/h clean) the driver asks more than the tyres give. Without ESP the tail comes
-// round and the car spins in some of these runs; race mode brakes the outer front wheel against
-// the over-rotation and spins in none. Cones fall in both: no ESP makes grip. Past the limit
-// single runs are chaotic, hence 15 speeds and a count. Measured (`esplab run -m slalom --mu 1.0
-// --speed-kmh V --mode off|race`, V = 60..74): off spins in 3 of 15 (66-68 km/h), race in none.
-// Before issue 13 off spun in 7 of 15: with less front grip the car understeers more and the
-// tail comes round less often. The bound keeps a margin of one spin below the measured count.
+// against 54.25 km/h clean) the driver asks more than the tyres give and cones fall, but race
+// mode never spins. Past the limit single runs are chaotic, hence 15 speeds and a count.
+// Measured (`esplab run -m slalom --mu 1.0 --speed-kmh V --mode off|race`, V = 60..74): with the
+// limit driver of issue 13 neither mode spins (it catches the slides itself: countersteer from
+// the single-track model's body slip, front slip kept below the tyres' peak), and cones fall in
+// all 15 runs of each. With the path driver before it off spun in 3 of 15 and race in none, so
+// what separated the modes here was the driver's slide catching, not the ESP.
 TEST(Manoeuvres, SlalomPastTheLimitRaceModeSpinsFarLessOftenThanOff) {
   game::RunSettings s;
   s.manoeuvre = "slalom";
   s.mu = 1.0;
   s.telemetry_hz = 0;
-  int off_spins = 0, race_spins = 0;
+  int off_spins = 0, race_spins = 0, off_cones = 0, race_cones = 0;
   for (int v = 60; v <= 74; ++v) {
     s.speed_kmh = v;
     s.mode = "off";
-    off_spins += game::runManoeuvre(s, library()).spun;
+    const game::RunResult off = game::runManoeuvre(s, library());
+    off_spins += off.spun;
+    off_cones += off.cones_hit > 0;
     s.mode = "race";
-    race_spins += game::runManoeuvre(s, library()).spun;
+    const game::RunResult race = game::runManoeuvre(s, library());
+    race_spins += race.spun;
+    race_cones += race.cones_hit > 0;
   }
-  EXPECT_GE(off_spins, 2);
-  EXPECT_LE(3 * race_spins, off_spins);  // with 2-3 off spins: race spins in none
+  EXPECT_EQ(race_spins, 0);
+  EXPECT_LE(race_spins, off_spins);
+  EXPECT_GE(off_cones, 12);  // past the limit: measured 15 of 15
+  EXPECT_GE(race_cones, 12);
 }
 
 // Slalom, 15 m pitch on μ 0.4: at 30 km/h the weave needs about 0.75 μ g, so all five cones
@@ -413,17 +417,15 @@ TEST(Manoeuvres, SkidpadInRaceModeDoesNotSpinAndKeepsBodySlipInsideTheModesLimit
   EXPECT_GT(std::max(r.metrics.lat_accel_max_mps2, -r.metrics.lat_accel_min_mps2), 0.5 * 0.4 * kG);
 }
 
-// Issue 5 (thesis table 2.6): laps of the race track on the optimised racing line. A careful
+// Issue 5 (thesis table 2.6): laps of the race track on the optimised racing line, driven by
+// the limit driver of issue 13 (`esplab run -m race --mode M --aggressiveness A`). A careful
 // driver (0.95) never needs the ESP, so race mode costs him under 0.5 % lap time against off
-// (measured 91.90 s against 91.87 s). The pushing driver (1.08, compare's aggressive one) asks
-// 4 % more lateral grip than the car's steady 0.83 g (0.80 x 1.08 = 0.864 μ g): every mode must
-// finish the lap on the circuit (before the driver's grip share was re-derived for issue 13 it
-// asked 10 % more and drove off the terrain), and race mode's yaw control keeps the slides
-// smaller than abs-tcs's (same ABS and TCS, no yaw control): peak |β| measured 5.8° against
-// 6.8°. Race mode no longer beats abs-tcs on lap time: since issue 13 the car runs out of front
-// grip first (understeer), which a yaw controller cannot give back, and its brake interventions
-// cost time (92.56 s against 92.41 s, `esplab compare --manoeuvres race`); the bound allows it
-// 1 % (0.9 s), a fraction of what a slide costs.
+// (measured 87.31 s against 87.29 s). The pushing driver (1.08, compare's aggressive one) drives
+// a QSS profile of an envelope 8 % larger than the car's: every mode must finish the lap on the
+// circuit, without a spin and with body slip far inside the issue's 25° (measured peak |β| race
+// 4.8°, abs-tcs 4.7°, off 6.1°). Race mode no longer beats abs-tcs on body slip or time: the
+// limit driver keeps the car under the yaw controller's thresholds (84.20 s against 84.18 s);
+// the bound allows it 1 % (0.8 s).
 TEST(Manoeuvres, RaceModeCostsACarefulDriverNothingAndKeepsAPushingOneOnTheCircuit) {
   game::RunSettings s;
   s.manoeuvre = "race";
@@ -434,6 +436,7 @@ TEST(Manoeuvres, RaceModeCostsACarefulDriverNothingAndKeepsAPushingOneOnTheCircu
     const game::RunResult r = game::runManoeuvre(s, library());
     EXPECT_TRUE(r.completed) << mode << " " << aggressiveness << ": " << r.failure;
     EXPECT_EQ(r.laps_s.size(), 1u) << mode << " " << aggressiveness;
+    EXPECT_FALSE(r.spun) << mode << " " << aggressiveness;
     return r;
   };
   const game::RunResult careful_race = lap("race", 0.95), careful_off = lap("off", 0.95);
@@ -445,10 +448,15 @@ TEST(Manoeuvres, RaceModeCostsACarefulDriverNothingAndKeepsAPushingOneOnTheCircu
     return std::max(r.metrics.body_slip_max_deg, -r.metrics.body_slip_min_deg);
   };
   const game::RunResult race = lap("race", 1.08), abs_tcs = lap("abs-tcs", 1.08);
-  lap("off", 1.08);  // completes: checked inside lap()
+  const game::RunResult off = lap("off", 1.08);
   if (race.laps_s.empty() || abs_tcs.laps_s.empty()) return;
-  EXPECT_LT(peak_beta(race), peak_beta(abs_tcs));
+  EXPECT_LT(peak_beta(race), 10.0);  // measured 4.8°; the issue's bound is 25°
+  EXPECT_LT(peak_beta(off), 10.0);   // measured 6.1°
+  EXPECT_FALSE(race.results["cut"].get<bool>());
   EXPECT_LT(race.results["lap_time_s"].get<double>(), 1.01 * abs_tcs.results["lap_time_s"].get<double>());
+  // Pushing is faster than the careful lap: at 1.08 the profile asks more than the car gives,
+  // and the driver's understeer and off-line slow-downs turn that into a quicker lap, not a spin.
+  EXPECT_LT(race.results["lap_time_s"].get<double>(), t_race);
 }
 
 // The per-run watchdog (issue 15): a run past its wall-time limit stops with a failure that

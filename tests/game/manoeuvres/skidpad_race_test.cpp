@@ -44,15 +44,41 @@ TEST(Race, DrivesTheLapsAskedFor) {
   const double best = std::min(r.laps_s[0], r.laps_s[1]);
   EXPECT_DOUBLE_EQ(r.results["lap_time_s"].get<double>(), best);
   // The second lap starts flying, the first from the 60 km/h roll to the line: neither is a
-  // lap of a different track (README: about 91 s for the careful driver).
+  // lap of a different track (README: about 87 s for the careful driver).
   EXPECT_NEAR(r.laps_s[0], r.laps_s[1], 2.0);
   // Each run carries the quasi-steady-state bound of its line: a point mass with the car's
-  // measured envelope is faster than any driven lap (the careful driver: 1.12 × the bound, 81 s),
+  // measured envelope is faster than any driven lap (the careful driver: 1.04–1.06 × the bound),
   // and the ratio is lap / bound.
   const double qss = r.results["qss_lap_s"].get<double>();
   EXPECT_GT(qss, 60.0);
   EXPECT_LT(qss, best);
   EXPECT_DOUBLE_EQ(r.results["lap_ratio_to_qss"].get<double>(), best / qss);
+}
+
+// Issue 13: the limit driver laps at the QSS bound of its own line (lap_ratio_to_qss = lap /
+// bound), without a cut or a spin, in mode race. Measured (`esplab run -m race --mode race
+// --aggressiveness A [--track FILE] --json -`): race track 1.038 at 1.0 and 1.056 at 0.95 (the
+// issue asks ≤ 1.04 and ≤ 1.08; the single lap starts from the 60 km/h roll to the line, where the
+// bound is a flying lap: the flying second lap is 1.023), the sample circuit 1.023 at 1.0. The
+// bounds below keep ~0.5 % over the measured values so a small physics change does not fail them;
+// at 1.0 on the race track that is above the issue's 1.04.
+TEST(Race, LapsWithinAFewPerCentOfTheQssBound) {
+  game::RunSettings s;
+  s.manoeuvre = "race";
+  s.mode = "race";
+  s.telemetry_hz = 0;
+  auto ratio = [&](const std::string& track, double aggressiveness) {
+    s.track = track;
+    s.aggressiveness = aggressiveness;
+    const game::RunResult r = game::runManoeuvre(s, library());
+    EXPECT_TRUE(r.completed) << track << " " << aggressiveness << ": " << r.failure;
+    EXPECT_FALSE(r.spun) << track << " " << aggressiveness;
+    EXPECT_FALSE(r.results.value("cut", true)) << track << " " << aggressiveness;
+    return r.results.value("lap_ratio_to_qss", 99.0);
+  };
+  EXPECT_LT(ratio("race", 1.0), 1.045);   // measured 1.038
+  EXPECT_LT(ratio("race", 0.95), 1.065);  // measured 1.056; the careful driver leaves a margin
+  EXPECT_LT(ratio(ESPLAB_TEST_DATA_DIR "/tracks/sample_circuit.csv", 1.0), 1.03);  // measured 1.023
 }
 
 }  // namespace

@@ -123,8 +123,8 @@ TEST(LimitDriver, OnACircleCommandsTheSingleTrackSteadySteer) {
     const double beta = m.steadySlip(turn / radius_m, v);
     LimitDriver d(std::move(path), true, LimitDriverSettings{}, m, c.steering.ratio,
                   units::degToRad(c.steering.max_road_wheel_deg));
-    // The sample lies on the circle but the driver projects on the chord to the next one, 0.3 mm
-    // inside it: 0.05 rad/m × 0.3 mm is below the tolerance.
+    // The car stands on sample 200, the start of the chord it projects on: no lateral error, and
+    // the heading there is the chord's turned back by half its angle (limit_driver.cpp locate).
     const double steer = steadySteer(d, state(p.x_m, p.y_m, tangent - beta, tangent, v, turn * v / radius_m));
     EXPECT_NEAR(steer / c.steering.ratio, m.steadySteer(turn / radius_m, v), 5e-5) << turn;
     EXPECT_NEAR(steer / c.steering.ratio, turn * (m.wheelbase_m / radius_m + m.understeerGradient() * 4.0),
@@ -156,10 +156,11 @@ TEST(LimitDriver, PedalsFollowTheProfilesAcceleration) {
   std::vector<PathPoint> path = straight(400);
   for (PathPoint& p : path) p.speed_limit_mps = std::sqrt(std::max(25.0, 40.0 * 40.0 - 2 * 8.0 * p.s_m));
   LimitDriver d(path, false, LimitDriverSettings{}, m, c.steering.ratio, units::degToRad(c.steering.max_road_wheel_deg));
-  // At s = 50 m the profile is 29.0 m/s, falling at 8 m/s²; the car runs at the profile's speed
-  // 0.25 s ahead (the lead), so only the feedforward and resistances act.
-  const double lead_s = 50 + 0.25 * 28.9;
-  const double v = std::sqrt(40.0 * 40.0 - 2 * 8.0 * lead_s);
+  // At s = 50 m the profile is 28.3 m/s, falling at 8 m/s²; the car runs at the profile's speed
+  // 0.25 s ahead (the lead: v = profile(50 m + 0.25 s · v), 26.2 m/s), so only the feedforward
+  // and the resistances act.
+  double v = 28;
+  for (int it = 0; it < 50; ++it) v = std::sqrt(40.0 * 40.0 - 2 * 8.0 * (50 + 0.25 * v));
   const input::DriverCommand cmd = d.command(view(state(50, 0, 0, 0, v, 0), 0));
   EXPECT_EQ(cmd.throttle, 0.0);
   const double resist = m.rolling_mps2 + m.drag_n_per_mps2 * v * v / m.mass_kg;
