@@ -76,6 +76,13 @@ double SingleTrackModel::steadySteer(double k, double v) const {
   return wheelbase_m * k + alphaFront(ay) - alphaRear(ay);
 }
 
+double SingleTrackModel::transientSteer(double k, double dk, double v) const {
+  const double ay = v * v * k, r_dot = v * v * dk;
+  const double m_f = mass_kg * cog_to_rear_m / wheelbase_m, m_r = mass_kg * cog_to_front_m / wheelbase_m;
+  const double moment = yaw_inertia_kgm2 * r_dot / wheelbase_m;  // [N] on each axle, opposite ways
+  return wheelbase_m * k + alphaFront(ay + moment / m_f) - alphaRear(ay - moment / m_r);
+}
+
 double SingleTrackModel::steadySlip(double k, double v) const { return cog_to_rear_m * k - alphaRear(v * v * k); }
 
 SingleTrackModel SingleTrackModel::fromCar(const physics::CarSettings& car, double mu) {
@@ -84,6 +91,7 @@ SingleTrackModel SingleTrackModel::fromCar(const physics::CarSettings& car, doub
   m.cog_to_front_m = car.cogToFront();
   m.cog_to_rear_m = car.cogToRear();
   m.mass_kg = car.mass_kg;
+  m.yaw_inertia_kgm2 = car.yaw_inertia_kgm2;
   const physics::TireModel front = physics::makeAxleTire(car, true), rear = physics::makeAxleTire(car, false);
   const double fz_f = physics::staticCornerLoad(car, true), fz_r = physics::staticCornerLoad(car, false);
   m.cornering_front_npr = 2 * front.corneringStiffness(fz_f, mu);
@@ -250,13 +258,20 @@ input::DriverCommand LimitDriver::command(const DriverView& view) {
   auto kappa_of = [](const PathPoint& p) { return p.curvature_1pm; };
   auto speed_of = [](const PathPoint& p) { return p.speed_limit_mps; };
 
-  // Feedforward: the single-track model's steady steer for the curvature a little ahead (the
-  // wheel, the tyres' relaxation and the yaw build-up lag the command), averaged over ±1 m so a
-  // kink in the sampled line does not jerk the wheel.
+  // Feedforward: the single-track model's steer for the curvature a little ahead (the wheel, the
+  // tyres' relaxation and the yaw build-up lag the command), averaged over ±1 m so a kink in the
+  // sampled line does not jerk the wheel; with the yaw moment that a changing curvature needs
+  // (transientSteer: without it the dry ISO 3888-2 limit was 71.5 km/h instead of 75.75).
   const double d_ff = f.s_m + s_.feedforward_preview_s * speed;
   const double kappa_ff =
       (ahead(i, d_ff - 1, kappa_of) + ahead(i, d_ff, kappa_of) + ahead(i, d_ff + 1, kappa_of)) / 3;
-  double road = m_.steadySteer(kappa_ff, speed);
+  double road;
+  if (s_.transient_feedforward) {
+    const double dkappa = (ahead(i, d_ff + 2, kappa_of) - ahead(i, d_ff - 2, kappa_of)) / 4;
+    road = m_.transientSteer(kappa_ff, dkappa, speed);
+  } else {
+    road = m_.steadySteer(kappa_ff, speed);
+  }
   // Feedback on the lateral error and the heading error projected to the look-ahead point. The
   // heading error is taken against the model's steady body slip: on the line at the limit the
   // nose points inside the path's tangent by −β_ss, which is no error (Kapania & Gerdes 2015).

@@ -25,6 +25,7 @@ struct SingleTrackModel {
   double cog_to_front_m = 1.457;     // a [m]
   double cog_to_rear_m = 0.893;      // b [m]
   double mass_kg = 1420;             // [kg]
+  double yaw_inertia_kgm2 = 1900;    // I_z [kg m^2]
   double cornering_front_npr = 1e5;  // front axle cornering stiffness C_f (both wheels) [N/rad]
   double cornering_rear_npr = 2e5;   // rear axle C_r [N/rad]
   double brake_decel_full_mps2 = 17; // deceleration at full brake pedal if the tyres allowed it [m/s^2]
@@ -45,6 +46,10 @@ struct SingleTrackModel {
   double alphaRear(double ay_mps2) const;
   // Steady-state road-wheel angle on curvature κ at speed v: L·κ + α_f − α_r (small angles) [rad].
   double steadySteer(double curvature_1pm, double speed_mps) const;
+  // The same while the curvature changes along the path at dκ/ds: the yaw rate v·κ then grows at
+  // ṙ = v²·dκ/ds, which takes a yaw moment I_z·ṙ, so the front axle carries (m·b·a_y + I_z·ṙ)/L
+  // and the rear (m·a·a_y − I_z·ṙ)/L; each axle's slip angle from its own force [rad].
+  double transientSteer(double curvature_1pm, double dcurvature_1pm2, double speed_mps) const;
   // Steady-state body slip at the CoG on curvature κ at speed v: b·κ − α_r [rad].
   double steadySlip(double curvature_1pm, double speed_mps) const;
 
@@ -57,6 +62,7 @@ struct LimitDriverSettings {
   double mu = 1.0;                  // friction the driver expects [-]
   // Steering.
   double feedforward_preview_s = 0.12;  // curvature read this far ahead: the steering's and tyres' lag [s]
+  bool transient_feedforward = true;    // add the yaw-moment term of a changing curvature (transientSteer)
   double lookahead_m = 20.0;        // x_la: the heading error is projected this far ahead [m]
   double lookahead_time_s = 0.0;    // ... plus this many seconds of speed [s]
   double lateral_gain_radpm = 0.065; // k_p: road-wheel angle per metre of projected error [rad/m]

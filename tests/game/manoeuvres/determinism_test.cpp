@@ -16,8 +16,9 @@ namespace {
 // correction move it (snow, 2nd gear: 101.4 m instead of 109.9 m).
 constexpr uint64_t kBrakeStopHash = 10625306245312414791ull;
 // Race stint: issue 13's limit driver (single-track feedforward + look-ahead feedback, the QSS
-// profile as its speed target) replaced the path driver on the race track (was 13095620182149432219).
-constexpr uint64_t kRaceStintHash = 15527237368174462847ull;
+// profile as its speed target, the yaw-moment feedforward) replaced the path driver on the race
+// track (was 13095620182149432219).
+constexpr uint64_t kRaceStintHash = 4123191665012438116ull;
 
 TEST(Golden, BrakeStopStateHash) {
   game::TrackLibrary fresh;

@@ -329,10 +329,11 @@ TEST(Manoeuvres, DrivingRoundTheSideLaneIsNotAPass) {
 // Issue 5: just past a cone course's limit, race mode passes with every cone standing where
 // the car without ESP touches one. The margin is small, as it must be (no ESP makes grip; its
 // braking slows and steadies the car a little). With the limit driver of issue 13 the ISO 3888-2
-// limits are (`esplab run -m lane-change --mu M --mode MODE --find-max-speed`): dry off 69.5
-// against race 71.5 km/h, μ 0.4 off-low 48.0 against race-low 48.5 km/h; the speeds below are
-// race's limits. The slalom's window closed with that driver (dry: off, race and abs-tcs all
-// 54.25 km/h), so it is no longer tested here.
+// limits are (`esplab run -m lane-change --mu M --mode MODE --find-max-speed`): dry off 72.5
+// against race 75.75 km/h, μ 0.4 off-low 50.25 against race-low 51.0 km/h. The speeds below lie
+// between off's and race's limits (dry: 74 km/h, off hits 2 cones; μ 0.4: race-low's limit, off-low
+// hits 4). The slalom's window closed with that driver (dry: off and abs-tcs 55.25, race 55.0 km/h),
+// so it is no longer tested here.
 TEST(Manoeuvres, JustPastTheLimitRaceModePassesWithAllConesWhereOffHitsOne) {
   game::RunSettings s;
   s.telemetry_hz = 0;
@@ -343,14 +344,14 @@ TEST(Manoeuvres, JustPastTheLimitRaceModePassesWithAllConesWhereOffHitsOne) {
     s.mu = mu;
     return game::runManoeuvre(s, library());
   };
-  const game::RunResult dry_off = run("lane-change", "off", 71.5, 1.0);
-  const game::RunResult dry_race = run("lane-change", "race", 71.5, 1.0);
+  const game::RunResult dry_off = run("lane-change", "off", 74.0, 1.0);
+  const game::RunResult dry_race = run("lane-change", "race", 74.0, 1.0);
   EXPECT_GE(dry_off.cones_hit, 1);
   EXPECT_FALSE(dry_off.results["pass"].get<bool>());
   EXPECT_EQ(dry_race.cones_hit, 0);
   EXPECT_TRUE(dry_race.results["pass"].get<bool>());
-  const game::RunResult lane_off = run("lane-change", "off-low", 48.5, 0);
-  const game::RunResult lane_race = run("lane-change", "race-low", 48.5, 0);
+  const game::RunResult lane_off = run("lane-change", "off-low", 51.0, 0);
+  const game::RunResult lane_race = run("lane-change", "race-low", 51.0, 0);
   EXPECT_GE(lane_off.cones_hit, 1);
   EXPECT_FALSE(lane_off.results["pass"].get<bool>());
   EXPECT_EQ(lane_race.cones_hit, 0);
@@ -358,7 +359,7 @@ TEST(Manoeuvres, JustPastTheLimitRaceModePassesWithAllConesWhereOffHitsOne) {
 }
 
 // Issue 5 (thesis table 2.5, direction): past the slalom's limit on dry asphalt (60-74 km/h
-// against 54.25 km/h clean) the driver asks more than the tyres give and cones fall, but race
+// against 55 km/h clean) the driver asks more than the tyres give and cones fall, but race
 // mode never spins. Past the limit single runs are chaotic, hence 15 speeds and a count.
 // Measured (`esplab run -m slalom --mu 1.0 --speed-kmh V --mode off|race`, V = 60..74): with the
 // limit driver of issue 13 neither mode spins (it catches the slides itself: countersteer from
@@ -423,9 +424,8 @@ TEST(Manoeuvres, SkidpadInRaceModeDoesNotSpinAndKeepsBodySlipInsideTheModesLimit
 // (measured 87.31 s against 87.29 s). The pushing driver (1.08, compare's aggressive one) drives
 // a QSS profile of an envelope 8 % larger than the car's: every mode must finish the lap on the
 // circuit, without a spin and with body slip far inside the issue's 25° (measured peak |β| race
-// 4.8°, abs-tcs 4.7°, off 6.1°). Race mode no longer beats abs-tcs on body slip or time: the
-// limit driver keeps the car under the yaw controller's thresholds (84.20 s against 84.18 s);
-// the bound allows it 1 % (0.8 s).
+// 4.1°, abs-tcs 5.1°, off 5.2°). Race mode does not beat abs-tcs on time: the limit driver keeps
+// the car near the yaw controller's thresholds (84.15 s against 84.15 s); the bound allows it 1 %.
 TEST(Manoeuvres, RaceModeCostsACarefulDriverNothingAndKeepsAPushingOneOnTheCircuit) {
   game::RunSettings s;
   s.manoeuvre = "race";
@@ -450,8 +450,9 @@ TEST(Manoeuvres, RaceModeCostsACarefulDriverNothingAndKeepsAPushingOneOnTheCircu
   const game::RunResult race = lap("race", 1.08), abs_tcs = lap("abs-tcs", 1.08);
   const game::RunResult off = lap("off", 1.08);
   if (race.laps_s.empty() || abs_tcs.laps_s.empty()) return;
-  EXPECT_LT(peak_beta(race), 10.0);  // measured 4.8°; the issue's bound is 25°
-  EXPECT_LT(peak_beta(off), 10.0);   // measured 6.1°
+  EXPECT_LT(peak_beta(race), 10.0);  // measured 4.1°; the issue's bound is 25°
+  EXPECT_LT(peak_beta(off), 10.0);   // measured 5.2°
+  EXPECT_LE(peak_beta(race), peak_beta(abs_tcs) + 0.5);  // measured 4.1° against 5.1°
   EXPECT_FALSE(race.results["cut"].get<bool>());
   EXPECT_LT(race.results["lap_time_s"].get<double>(), 1.01 * abs_tcs.results["lap_time_s"].get<double>());
   // Pushing is faster than the careful lap: at 1.08 the profile asks more than the car gives,

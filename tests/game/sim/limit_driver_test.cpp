@@ -109,8 +109,24 @@ TEST(SingleTrackModel, SteadySteerIsTheBicycleModelsAngleInTheLinearRange) {
   EXPECT_NEAR(m.steadySlip(1 / r, std::sqrt(100.0)), m.cog_to_rear_m / r - m_r * 1.0 / m.cornering_rear_npr, 2e-5);
 }
 
+// Turning in (curvature growing along the path) the yaw rate v·κ must grow at ṙ = v²·dκ/ds, which
+// takes a yaw moment I_z·ṙ: the front axle carries I_z·ṙ/L more and the rear as much less, so in
+// the linear range the steer is the steady one plus I_z·ṙ/L·(1/C_f + 1/C_r) (moment balance of
+// the single-track model). At 20 m/s, κ 1/200 m growing at 1e-4 1/m²: ṙ = 0.04 rad/s², 32 N per axle.
+TEST(SingleTrackModel, TransientSteerAddsTheYawMomentOfAGrowingCurvature) {
+  const SingleTrackModel m = SingleTrackModel::fromCar(car997(), 1.0);
+  const double v = 20, k = 1 / 200.0, dk = 1e-4;
+  EXPECT_DOUBLE_EQ(m.transientSteer(k, 0, v), m.steadySteer(k, v));
+  const double moment = m.yaw_inertia_kgm2 * v * v * dk / m.wheelbase_m;
+  const double linear = moment * (1 / m.cornering_front_npr + 1 / m.cornering_rear_npr);
+  // 6 %: at a_y = 2 m/s² (0.2 μg) the tyre curves' slope is already a few per cent below their
+  // origin slope C (measured 3.4 % more steer than the linear value).
+  EXPECT_NEAR(m.transientSteer(k, dk, v) - m.steadySteer(k, v), linear, 0.06 * linear);
+  EXPECT_NEAR(m.transientSteer(-k, -dk, v), -m.transientSteer(k, dk, v), 1e-12);  // mirror image
+}
+
 // On a circle, on the line, with the body slip and yaw rate of steady cornering, the command is
-// the model's steady-state steering exactly: the feedback terms vanish (no lateral error, heading
+// the model's steady-state steering exactly (constant curvature: no transient term): the feedback terms vanish (no lateral error, heading
 // error = −β_ss) and no slide is felt. Both directions, at a_y = 4 m/s² (R = 100 m, 20 m/s).
 TEST(LimitDriver, OnACircleCommandsTheSingleTrackSteadySteer) {
   const physics::CarSettings c = car997();
