@@ -12,6 +12,7 @@ endif()
 option(ESPLAB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(ESPLAB_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(ESPLAB_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; skips tests, benchmarks, render, game)" OFF)
+option(ESPLAB_MPI "mpirun -np N esplab tune: a tune's runs on MPI ranks (Open MPI: Debian libopenmpi-dev openmpi-bin)" ON)
 
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
@@ -21,6 +22,21 @@ find_package(CLI11 REQUIRED)
 find_package(PNG REQUIRED)
 if(NOT ESPLAB_FUZZ)
   find_package(GTest REQUIRED)
+endif()
+# MPI is optional: on where it is installed, off with a note where it is not (a tune then runs
+# on one machine; compare --shard spreads compares without it).
+if(ESPLAB_MPI AND NOT ESPLAB_FUZZ)
+  enable_language(C)  # FindMPI's C component checks its wrapper with the C compiler; esplab uses the C API from C++
+  find_package(MPI COMPONENTS C)
+  if(MPI_C_FOUND)
+    message(STATUS "esplab: MPI tune ON (MPI ${MPI_C_VERSION}, launcher ${MPIEXEC_EXECUTABLE})")
+  else()
+    message(STATUS "esplab: MPI not found, so `mpirun -np N esplab tune` is OFF "
+                   "(install Debian libopenmpi-dev openmpi-bin and reconfigure, or -DESPLAB_MPI=OFF)")
+    set(ESPLAB_MPI OFF)
+  endif()
+else()
+  set(ESPLAB_MPI OFF)
 endif()
 
 # Warnings as errors for the project's own code only (third-party headers are SYSTEM).

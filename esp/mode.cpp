@@ -249,6 +249,34 @@ const ModeKey* findModeKey(std::string_view path) {
   return nullptr;
 }
 
+namespace {
+template <class J>
+J& walkModePath(J& mode_json, std::string_view path) {
+  J* node = &mode_json;
+  for (std::size_t from = 0;;) {
+    const std::size_t dot = path.find('.', from);
+    const std::string key(path.substr(from, dot == std::string_view::npos ? std::string_view::npos : dot - from));
+    if (!node->is_object() || !node->contains(key))
+      throw esplab::LoadError("", std::string(path), "not a key of the mode file");
+    node = &node->at(key);
+    if (dot == std::string_view::npos) return *node;
+    from = dot + 1;
+  }
+}
+}  // namespace
+
+esplab::Json& modeJsonAt(esplab::Json& mode_json, std::string_view path) { return walkModePath(mode_json, path); }
+const esplab::Json& modeJsonAt(const esplab::Json& mode_json, std::string_view path) {
+  return walkModePath(mode_json, path);
+}
+
+double modeValue(const ModeSettings& mode, std::string_view path) {
+  const esplab::Json saved = modeToJson(mode);
+  const esplab::Json& v = modeJsonAt(saved, path);
+  if (!v.is_number()) throw esplab::LoadError("", std::string(path), "not a number (a true/false key or a group)");
+  return v.get<double>();
+}
+
 ModeSettings withModeValues(const ModeSettings& base,
                             const std::vector<std::pair<std::string, double>>& values,
                             const std::string& file) {
@@ -257,12 +285,7 @@ ModeSettings withModeValues(const ModeSettings& base,
     const ModeKey* key = findModeKey(path);
     if (!key) throw esplab::LoadError(file, path, "not a key of the mode file");
     if (!key->is_number) throw esplab::LoadError(file, path, "is a true/false key, not a number");
-    // modeKeys paths are "group.key" at most: walk them without a general path parser.
-    const size_t dot = path.find('.');
-    if (dot == std::string::npos)
-      j[path] = value;
-    else
-      j[path.substr(0, dot)][path.substr(dot + 1)] = value;
+    modeJsonAt(j, path) = value;
   }
   // Through the loader itself, so a candidate is held to exactly the rules a file is.
   return parseMode(j.dump(), file, base.name);

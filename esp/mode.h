@@ -130,6 +130,14 @@ const std::vector<ModeKey>& modeKeys();
 // The key with this path, or nullptr.
 const ModeKey* findModeKey(std::string_view path);
 
+// The value at a dotted key path ("abs.slip_release_pct", a path of modeKeys()) in a mode's file
+// form (modeToJson): the one walk of those paths, for the loader's candidates, the tune and its
+// report. Throws esplab::LoadError (no file, the path) when the path is not in `mode_json`.
+esplab::Json& modeJsonAt(esplab::Json& mode_json, std::string_view path);
+const esplab::Json& modeJsonAt(const esplab::Json& mode_json, std::string_view path);
+// A numeric key's value in the key's own unit (modeJsonAt of modeToJson(mode)).
+double modeValue(const ModeSettings& mode, std::string_view path);
+
 // `base` with numeric keys set (path, value in the key's unit), checked as a loaded file is
 // (each key's range and the cross-field rules): what `esplab tune` evaluates. Throws
 // esplab::LoadError naming `file` and the key path (an unknown or true/false key included).

@@ -48,3 +48,8 @@ target_link_libraries(fuzz_regressions_tests PRIVATE esplab_sim esplab_input_evd
 target_compile_definitions(fuzz_regressions_tests PRIVATE ESPLAB_FUZZ_NO_MAIN
   ESPLAB_FUZZ_DIR="${CMAKE_SOURCE_DIR}/fuzz")
 gtest_discover_tests(fuzz_regressions_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+# The MPI tune test (tests/game/cli/cmd_tune_mpi_test.cpp) starts the build's esplab under this
+# launcher; without MPI it skips.
+if(ESPLAB_MPI)
+  target_compile_definitions(game_cli_tests PRIVATE ESPLAB_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+endif()

@@ -64,6 +64,18 @@ std::string lapBookKey(const std::string& batch_id, const std::string& run_id);
 nlohmann::json matrixIdentity(const CompareSettings& settings, const std::vector<RunSpec>& matrix);
 // FNV-1a 64 of the identity's canonical text, in hex.
 std::string fingerprintOf(const nlohmann::json& identity);
+// A shard.json as runCompare writes it, read strictly: the one reader of the record (merge;
+// --resume of a shard should use it too). Throws std::invalid_argument "<file>: <problem>" for a
+// missing file, bad JSON, a missing or mistyped key, K outside 1..N, or a fingerprint that does
+// not match the matrix beside it.
+struct ShardRecord {
+  ShardSpec spec;                    // K/N
+  std::string fingerprint;           // fingerprintOf(identity)
+  nlohmann::json identity;           // matrixIdentity() of the whole matrix
+  std::vector<std::string> run_ids;  // this shard's runs, matrix order
+  bool complete = false;             // every run of the shard is done
+};
+ShardRecord readShardRecord(const std::filesystem::path& file);
 // The settings that rebuild the identity's matrix (buildMatrix).
 CompareSettings settingsFromIdentity(const nlohmann::json& identity);
 // The first difference between two identities, as "options.telemetry_hz: 20 here, 100 there"

@@ -68,32 +68,14 @@ ShardFolder readShard(const fs::path& dir) {
   if (!fs::exists(record_file, ec))
     refuse(dir, std::string("not a shard folder (no ") + batch::kShardFile +
                     "; shards are written by esplab compare --shard K/N --out DIR)");
-  const json record = parseFile(record_file);
-  auto key = [&](const char* name, json::value_t type, const char* what) -> const json& {
-    if (!record.is_object() || !record.contains(name)) refuse(record_file, std::string("key '") + name + "': missing");
-    const json& v = record.at(name);
-    const bool ok = type == json::value_t::number_integer ? v.is_number_integer() : v.type() == type;
-    if (!ok) refuse(record_file, std::string("key '") + name + "': not " + what);
-    return v;
-  };
+  const batch::ShardRecord record = batch::readShardRecord(record_file);
   ShardFolder s;
   s.dir = dir;
-  s.spec.index = key("shard", json::value_t::number_integer, "a whole number").get<int>();
-  s.spec.count = key("of", json::value_t::number_integer, "a whole number").get<int>();
-  if (s.spec.count < 1 || s.spec.index < 1 || s.spec.index > s.spec.count)
-    refuse(record_file, "shard " + s.spec.text() + ": K must be in 1..N");
-  s.fingerprint = key("fingerprint", json::value_t::string, "a string").get<std::string>();
-  s.identity = key("matrix", json::value_t::object, "an object");
-  const json& runs = key("runs", json::value_t::array, "an array");
-  const bool complete = key("complete", json::value_t::boolean, "true or false").get<bool>();
-  for (const json& id : runs) {
-    if (!id.is_string()) refuse(record_file, "key 'runs': not an array of run ids");
-    s.run_ids.push_back(id.get<std::string>());
-  }
-  if (batch::fingerprintOf(s.identity) != s.fingerprint)
-    refuse(record_file, "the fingerprint does not match the matrix recorded beside it (edited by hand?)");
-  if (!s.identity.contains("runs") || !s.identity.contains("options") || !s.identity.at("runs").is_array())
-    refuse(record_file, "key 'matrix': not a matrix identity");
+  s.spec = record.spec;
+  s.fingerprint = record.fingerprint;
+  s.identity = record.identity;
+  s.run_ids = record.run_ids;
+  const bool complete = record.complete;
 
   if (!complete) {
     int done = 0;

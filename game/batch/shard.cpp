@@ -11,7 +11,6 @@
 // 129.9 / 30.2 / 101.0 / 44.2 to four; this deal 152.6 / 152.7 and 76.2-76.4.
 #include <algorithm>
 #include <charconv>
-#include <cstdio>
 #include <map>
 #include <numeric>
 #include <stdexcept>
@@ -95,14 +94,46 @@ json matrixIdentity(const CompareSettings& settings, const std::vector<RunSpec>&
 }
 
 std::string fingerprintOf(const json& identity) {
-  uint64_t h = 1469598103934665603ull;  // FNV-1a 64, as fileHash()
-  for (unsigned char c : identity.dump()) {
-    h ^= c;
-    h *= 1099511628211ull;
+  // textHash (FNV-1a 64, as fileHash) drops leading zeros; shard.json has always held 16 digits.
+  const std::string h = textHash(identity.dump());
+  return std::string(h.size() < 16 ? 16 - h.size() : 0, '0') + h;
+}
+
+ShardRecord readShardRecord(const std::filesystem::path& file) {
+  auto refuse = [&](const std::string& problem) { return std::invalid_argument(file.string() + ": " + problem); };
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(file, ec)) throw refuse("missing");
+  json record;
+  try {
+    record = json::parse(readFile(file));
+  } catch (const json::exception& e) {
+    throw refuse(std::string("not JSON (") + e.what() + ")");
   }
-  char buf[24];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
+  auto key = [&](const char* name, json::value_t type, const char* what) -> const json& {
+    if (!record.is_object() || !record.contains(name)) throw refuse(std::string("key '") + name + "': missing");
+    const json& v = record.at(name);
+    const bool ok = type == json::value_t::number_integer ? v.is_number_integer() : v.type() == type;
+    if (!ok) throw refuse(std::string("key '") + name + "': not " + what);
+    return v;
+  };
+  ShardRecord r;
+  r.spec.index = key("shard", json::value_t::number_integer, "a whole number").get<int>();
+  r.spec.count = key("of", json::value_t::number_integer, "a whole number").get<int>();
+  if (r.spec.count < 1 || r.spec.index < 1 || r.spec.index > r.spec.count)
+    throw refuse("shard " + r.spec.text() + ": K must be in 1..N");
+  r.fingerprint = key("fingerprint", json::value_t::string, "a string").get<std::string>();
+  r.identity = key("matrix", json::value_t::object, "an object");
+  const json& runs = key("runs", json::value_t::array, "an array");
+  r.complete = key("complete", json::value_t::boolean, "true or false").get<bool>();
+  for (const json& id : runs) {
+    if (!id.is_string()) throw refuse("key 'runs': not an array of run ids");
+    r.run_ids.push_back(id.get<std::string>());
+  }
+  if (fingerprintOf(r.identity) != r.fingerprint)
+    throw refuse("the fingerprint does not match the matrix recorded beside it (edited by hand?)");
+  if (!r.identity.contains("runs") || !r.identity.contains("options") || !r.identity.at("runs").is_array())
+    throw refuse("key 'matrix': not a matrix identity");
+  return r;
 }
 
 CompareSettings settingsFromIdentity(const json& identity) {

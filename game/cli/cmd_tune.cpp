@@ -1,14 +1,40 @@
 // `esplab tune SPEC.json`: search a mode's parameters with NLopt (game/tune/tune.h).
 #include <iostream>
 #include <memory>
+#include <optional>
 
+#include "common/atomic_file.h"
+#include "common/load_error.h"
 #include "common/text_file.h"
 #include "game/cli/commands.h"
+#include "game/cli/json_output.h"
 #include "game/cli/stop_signals.h"
 #include "game/tune/metrics.h"
+#include "game/tune/mpi_tune.h"
 #include "game/tune/tune.h"
 
 namespace game {
+namespace {
+
+// The exit code main() gives an exception (2 bad input, 1 failed run): what an MPI tune's rank 0
+// tells its workers to return when it ends with one.
+int exitCodeOf(const std::exception_ptr& e) {
+  try {
+    std::rethrow_exception(e);
+  } catch (const esplab::LoadError&) {
+    return 2;
+  } catch (const esplab::WriteError&) {
+    return 2;
+  } catch (const OutputError&) {
+    return 2;
+  } catch (const std::invalid_argument&) {
+    return 2;
+  } catch (...) {
+    return 1;
+  }
+}
+
+}  // namespace
 
 void addTuneCommand(CLI::App& app, int& exit_code) {
   auto spec_path = std::make_shared<std::string>();
@@ -40,11 +66,59 @@ void addTuneCommand(CLI::App& app, int& exit_code) {
     } else if (path.empty()) {
       throw std::invalid_argument("tune needs a spec file (data/tune/*.json) or --resume DIR");
     }
-    const std::string text = esplab::readTextFile(path);
-    tune::TuneSpec spec = tune::parseTuneSpec(text, path, tune::registryCatalogue());
-    if (settings.resume) tune::restoreSpecIdentity(spec, settings.out_dir);
+    // Under mpirun every rank gets here: rank 0 tunes, the others serve its runs (mpi_tune.h).
+    std::optional<tune::mpi::Session> mpi;
+    if (tune::mpi::launched()) mpi.emplace();
+    if (mpi && mpi->size() < 2) mpi.reset();  // `mpirun -np 1`: a local tune
+    const bool worker = mpi && mpi->rank() > 0;
+    std::string text;
+    std::optional<tune::TuneSpec> parsed;
+    std::exception_ptr parse_error;
+    try {
+      text = mpi ? mpi->shareSpecText([&] { return esplab::readTextFile(path); }) : esplab::readTextFile(path);
+      parsed = tune::parseTuneSpec(text, path, tune::registryCatalogue());
+    } catch (...) {
+      parse_error = std::current_exception();
+    }
+    if (mpi) {
+      const std::vector<int> failed = mpi->ranksThatFailed(!parse_error);
+      if (!failed.empty()) {
+        if (!worker && parse_error) std::rethrow_exception(parse_error);
+        if (!worker)
+          throw esplab::LoadError(path, "", "does not load on MPI rank " + std::to_string(failed[0]) +
+                                                " (its own message says why: a file missing on that machine?)");
+        // A worker whose own parse failed while rank 0's did not says why; else rank 0 does.
+        if (parse_error && failed[0] != 0) {
+          try {
+            std::rethrow_exception(parse_error);
+          } catch (const std::exception& e) {
+            std::cerr << "esplab (MPI rank " << mpi->rank() << "): " << e.what() << "\n";
+          }
+        }
+        exit_code = 2;
+        return;
+      }
+    } else if (parse_error) {
+      std::rethrow_exception(parse_error);
+    }
+    tune::TuneSpec& spec = *parsed;
+    // mpirun passes Ctrl-C on to every rank as SIGTERM: rank 0 decides when the tune stops, a
+    // worker only finishes its run in flight.
     StopSignals signals;
-    const tune::TuneSummary summary = tune::runTune(spec, text, settings, std::cerr, &g_stop);
+    if (worker) {
+      exit_code = mpi->serve(spec);
+      return;
+    }
+    if (mpi) settings.backend = &mpi->backend();
+    tune::TuneSummary summary;
+    try {
+      if (settings.resume) tune::restoreSpecIdentity(spec, settings.out_dir);
+      summary = tune::runTune(spec, text, settings, std::cerr, &g_stop);
+    } catch (...) {
+      if (mpi) mpi->finish(exitCodeOf(std::current_exception()));
+      throw;
+    }
+    if (mpi) mpi->finish(summary.interrupted ? 130 : summary.feasible ? 0 : 1);
     if (summary.interrupted) {
       std::cerr << "esplab tune: interrupted after " << summary.evaluations << " evaluations; continue with "
                 << "esplab tune --resume " << summary.out_dir << "\n";

@@ -42,10 +42,30 @@ double seconds(std::chrono::steady_clock::time_point t0) {
 
 Evaluator::Evaluator(const TuneSpec& spec, EvaluatorSettings settings, TrackLibrary& library)
     : spec_(spec), settings_(settings), library_(library) {
-  for (const ObjectiveTerm& t : spec_.objective) term_runs_.push_back(addRuns(t.runs, t.metric, runs_));
-  for (const TuneConstraint& c : spec_.constraints) constraint_runs_.push_back(addRuns(c.runs, c.metric, runs_));
+  for (const ObjectiveTerm& t : spec_.objective) term_runs_.push_back(addRuns(t.runs, t.metric, search_.runs));
+  for (const TuneConstraint& c : spec_.constraints) constraint_runs_.push_back(addRuns(c.runs, c.metric, search_.runs));
   for (const ObjectiveTerm& t : spec_.validation)
-    validation_term_runs_.push_back(addRuns(t.runs, t.metric, validation_runs_));
+    validation_term_runs_.push_back(addRuns(t.runs, t.metric, validation_.runs));
+  search_.index();
+  validation_.index();
+  backend_ = settings_.backend;
+  if (!backend_) {
+    own_backend_ = std::make_unique<ThreadPoolBackend>(settings_.jobs);
+    backend_ = own_backend_.get();
+  }
+}
+
+void Evaluator::RunPlan::index() {
+  // The same run with several metrics (a term and a constraint) is simulated once.
+  std::map<std::string, std::size_t> task_of_label;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    auto [it, fresh] = task_of_label.emplace(runs[i].label, simulate.size());
+    if (fresh) {
+      simulate.push_back(i);
+      of_task.emplace_back();
+    }
+    of_task[it->second].push_back(i);
+  }
 }
 
 std::vector<std::size_t> Evaluator::addRuns(const RunSet& set, const std::string& metric, std::vector<RunSpec>& runs) {
@@ -78,7 +98,7 @@ std::vector<std::size_t> Evaluator::addRuns(const RunSet& set, const std::string
 
 std::size_t Evaluator::runsPerEvaluation() const {
   std::set<std::string> labels;
-  for (const RunSpec& r : runs_) labels.insert(r.label);
+  for (const RunSpec& r : search_.runs) labels.insert(r.label);
   return labels.size();
 }
 
@@ -89,34 +109,44 @@ esp::ModeSettings Evaluator::candidateMode(const std::vector<double>& values) co
   return m;
 }
 
-bool Evaluator::runAll(const esp::ModeSettings& mode, const std::vector<RunSpec>& runs, std::vector<RunOutcome>& out,
-                       const std::atomic<bool>* stop) {
-  out.assign(runs.size(), RunOutcome{});
-  const auto shared_mode = std::make_shared<const esp::ModeSettings>(mode);
-  // The same run with several metrics (a term and a constraint) is simulated once.
-  std::map<std::string, std::size_t> first_of_label;
-  std::vector<std::size_t> simulate;  // indices of runs to simulate
-  std::vector<std::size_t> copy_from(runs.size());
-  for (std::size_t i = 0; i < runs.size(); ++i) {
-    auto [it, fresh] = first_of_label.emplace(runs[i].label, simulate.size());
-    if (fresh) simulate.push_back(i);
-    copy_from[i] = it->second;
+std::vector<RunOutcome> Evaluator::runTask(RunList list, const std::shared_ptr<const esp::ModeSettings>& mode,
+                                           std::size_t task) const {
+  const RunPlan& p = plan(list);
+  RunSettings rs = p.runs[p.simulate.at(task)].settings;
+  rs.mode_settings = mode;
+  const RunResult r = runManoeuvre(rs, library_);
+  std::vector<RunOutcome> out;
+  for (std::size_t i : p.of_task[task]) {
+    RunOutcome& o = out.emplace_back();
+    o.label = p.runs[i].label;
+    if (!r.completed) {
+      o.failure = r.failure.empty() ? "did not complete" : r.failure;
+      continue;
+    }
+    const std::optional<double> v = metricValue(r, p.runs[i].metric);
+    if (!v || !std::isfinite(*v))
+      o.failure = "the run did not measure " + p.runs[i].metric;
+    else
+      o.value = *v;
   }
-  std::vector<RunResult> results(simulate.size());
+  return out;
+}
+
+bool ThreadPoolBackend::run(const RunBatch& batch, std::vector<std::vector<RunOutcome>>& out,
+                            const std::atomic<bool>* stop) {
+  out.assign(batch.tasks, {});
   std::atomic<std::size_t> next{0};
   std::atomic<bool> stopped{false};
   std::mutex error_mutex;
   std::exception_ptr error;
   auto worker = [&] {
-    for (std::size_t k; (k = next.fetch_add(1)) < simulate.size();) {
+    for (std::size_t k; (k = next.fetch_add(1)) < batch.tasks;) {
       if (stop && stop->load()) {
         stopped = true;
         return;
       }
-      RunSettings rs = runs[simulate[k]].settings;
-      rs.mode_settings = shared_mode;
       try {
-        results[k] = runManoeuvre(rs, library_);
+        out[k] = batch.run_here(k);
       } catch (...) {
         std::lock_guard<std::mutex> lock(error_mutex);
         if (!error) error = std::current_exception();
@@ -124,27 +154,31 @@ bool Evaluator::runAll(const esp::ModeSettings& mode, const std::vector<RunSpec>
       }
     }
   };
-  const int jobs = std::max(1, std::min<int>(settings_.jobs, int(simulate.size())));
+  const int jobs = std::max(1, std::min<int>(jobs_, int(batch.tasks)));
   std::vector<std::thread> threads;
   for (int t = 1; t < jobs; ++t) threads.emplace_back(worker);
   worker();
   for (auto& t : threads) t.join();
   if (error) std::rethrow_exception(error);
-  if (stopped) return false;
-  for (std::size_t i = 0; i < runs.size(); ++i) {
-    const RunResult& r = results[copy_from[i]];
-    RunOutcome& o = out[i];
-    o.label = runs[i].label;
-    if (!r.completed) {
-      o.failure = r.failure.empty() ? "did not complete" : r.failure;
-      continue;
-    }
-    const std::optional<double> v = metricValue(r, runs[i].metric);
-    if (!v || !std::isfinite(*v))
-      o.failure = "the run did not measure " + runs[i].metric;
-    else
-      o.value = *v;
-  }
+  return !stopped;
+}
+
+std::string ThreadPoolBackend::describe() const { return std::to_string(jobs_) + " jobs"; }
+
+bool Evaluator::runAll(const esp::ModeSettings& mode, RunList list, const std::vector<double>& values,
+                       std::vector<RunOutcome>& out, const std::atomic<bool>* stop) {
+  const RunPlan& p = plan(list);
+  const auto shared_mode = std::make_shared<const esp::ModeSettings>(mode);
+  RunBatch batch;
+  batch.list = list;
+  batch.values = &values;
+  batch.tasks = p.simulate.size();
+  batch.run_here = [&](std::size_t k) { return runTask(list, shared_mode, k); };
+  std::vector<std::vector<RunOutcome>> by_task;
+  if (!backend_->run(batch, by_task, stop)) return false;
+  out.assign(p.runs.size(), RunOutcome{});
+  for (std::size_t k = 0; k < p.of_task.size(); ++k)
+    for (std::size_t j = 0; j < p.of_task[k].size(); ++j) out[p.of_task[k][j]] = by_task.at(k).at(j);
   return true;
 }
 
@@ -185,7 +219,7 @@ bool Evaluator::evaluate(const std::vector<double>& values, Evaluation& out, con
     }
   }
   std::vector<RunOutcome> outcomes;
-  if (out.failure.empty() && !runAll(mode, runs_, outcomes, stop)) return false;
+  if (out.failure.empty() && !runAll(mode, RunList::kSearch, values, outcomes, stop)) return false;
   if (out.failure.empty()) {
     combine(spec_.objective, term_runs_, outcomes, out);
     for (std::size_t c = 0; c < spec_.constraints.size(); ++c) {
@@ -228,7 +262,7 @@ bool Evaluator::validate(const std::vector<double>& values, Evaluation& out, con
   out.failure.clear();
   const esp::ModeSettings mode = values.empty() ? spec_.base : candidateMode(values);
   std::vector<RunOutcome> outcomes;
-  if (!runAll(mode, validation_runs_, outcomes, stop)) return false;
+  if (!runAll(mode, RunList::kValidation, values, outcomes, stop)) return false;
   combine(spec_.validation, validation_term_runs_, outcomes, out);
   out.violation = 0;
   out.penalised = out.objective;
@@ -250,15 +284,81 @@ nlohmann::json measuredJson(const MeasuredValue& m) {
   if (std::isfinite(m.value)) j["value"] = m.value;
   return j;
 }
-MeasuredValue measuredFromJson(const nlohmann::json& j) {
+// A journal entry read strictly: a missing key or a wrong type is a LoadError naming the file,
+// the line and the key path ("line 4: terms[0].runs[1].value"). Numbers may be null: that is how
+// toJson writes a NaN or an infinity.
+class EntryReader {
+ public:
+  EntryReader(const nlohmann::json& j, const std::string& file, std::string where, std::string prefix = "")
+      : j_(j), file_(file), where_(std::move(where)), prefix_(std::move(prefix)) {
+    if (!j_.is_object()) fail("", prefix_.empty() ? "expected an object (one evaluation per line)" : "expected an object");
+  }
+  [[noreturn]] void fail(const std::string& key, const std::string& reason) const {
+    std::string path = prefix_ + key;
+    if (key.empty() && !path.empty()) path.pop_back();  // "terms[0]." -> "terms[0]"
+    throw esplab::LoadError(file_, where_ + (path.empty() ? "" : ": " + path), reason);
+  }
+  bool has(const std::string& key) const { return j_.contains(key); }
+  const nlohmann::json& at(const std::string& key) const {
+    if (!j_.contains(key)) fail(key, "missing required key");
+    return j_.at(key);
+  }
+  std::string string(const std::string& key, bool required = true) const {
+    if (!required && !j_.contains(key)) return "";
+    const nlohmann::json& v = at(key);
+    if (!v.is_string()) fail(key, "expected a string");
+    return v.get<std::string>();
+  }
+  double number(const std::string& key, const nlohmann::json& v) const {
+    if (v.is_null()) return NAN;
+    if (!v.is_number()) fail(key, "expected a number");
+    return v.get<double>();
+  }
+  double number(const std::string& key) const { return number(key, at(key)); }
+  int integer(const std::string& key) const {
+    const nlohmann::json& v = at(key);
+    if (!v.is_number_integer()) fail(key, "expected a whole number");
+    return v.get<int>();
+  }
+  bool boolean(const std::string& key) const {
+    const nlohmann::json& v = at(key);
+    if (!v.is_boolean()) fail(key, "expected true or false");
+    return v.get<bool>();
+  }
+  std::vector<double> numbers(const std::string& key) const {
+    const nlohmann::json& a = array(key);
+    std::vector<double> out;
+    for (std::size_t i = 0; i < a.size(); ++i) out.push_back(number(key + "[" + std::to_string(i) + "]", a[i]));
+    return out;
+  }
+  const nlohmann::json& array(const std::string& key) const {
+    const nlohmann::json& v = at(key);
+    if (!v.is_array()) fail(key, "expected an array");
+    return v;
+  }
+  EntryReader item(const std::string& key, std::size_t i) const {
+    const std::string k = key + "[" + std::to_string(i) + "]";
+    return EntryReader(array(key)[i], file_, where_, prefix_ + k + ".");
+  }
+
+ private:
+  const nlohmann::json& j_;
+  const std::string& file_;
+  std::string where_;   // "line 4"
+  std::string prefix_;  // key path of this object within the entry ("terms[0].")
+};
+
+MeasuredValue measuredFromJson(const EntryReader& r) {
   MeasuredValue m;
-  m.label = j.at("label").get<std::string>();
-  m.value = j.contains("value") ? j.at("value").get<double>() : NAN;
-  for (const auto& r : j.at("runs")) {
+  m.label = r.string("label");
+  m.value = r.has("value") ? r.number("value") : NAN;  // toJson leaves a non-finite mean out
+  const nlohmann::json& runs = r.array("runs");
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const EntryReader run = r.item("runs", i);
     RunOutcome o;
-    o.label = r.at("run").get<std::string>();
-    o.value = r.value("value", 0.0);
-    o.failure = r.value("failure", std::string());
+    o.label = run.string("run");
+    o.failure = run.string("failure", false);
+    if (o.failure.empty()) o.value = run.number("value");
     m.runs.push_back(o);
   }
   return m;
@@ -281,21 +381,23 @@ nlohmann::json toJson(const Evaluation& e, const TuneSpec& spec) {
   return j;
 }
 
-Evaluation evaluationFromJson(const nlohmann::json& j) {
+Evaluation evaluationFromJson(const nlohmann::json& j, const std::string& file, const std::string& where) {
+  const EntryReader r(j, file, where);
   Evaluation e;
-  e.index = j.at("index").get<int>();
-  e.stage = j.at("stage").get<std::string>();
-  e.values = j.at("values").get<std::vector<double>>();
-  e.unit_point = j.at("unit_point").get<std::vector<double>>();
-  e.objective = j.at("objective").get<double>();
-  e.violations = j.at("violations").get<std::vector<double>>();
-  e.violation = j.at("violation").get<double>();
-  e.penalised = j.at("penalised").get<double>();
-  e.feasible = j.at("feasible").get<bool>();
-  e.failure = j.value("failure", std::string());
-  e.wall_s = j.at("wall_s").get<double>();
-  for (const auto& t : j.at("terms")) e.terms.push_back(measuredFromJson(t));
-  for (const auto& c : j.at("constraints")) e.constraints.push_back(measuredFromJson(c));
+  e.index = r.integer("index");
+  e.stage = r.string("stage");
+  e.values = r.numbers("values");
+  e.unit_point = r.numbers("unit_point");
+  e.objective = r.number("objective");
+  e.violations = r.numbers("violations");
+  e.violation = r.number("violation");
+  e.penalised = r.number("penalised");
+  e.feasible = r.boolean("feasible");
+  e.failure = r.string("failure", false);
+  e.wall_s = r.number("wall_s");
+  for (std::size_t i = 0; i < r.array("terms").size(); ++i) e.terms.push_back(measuredFromJson(r.item("terms", i)));
+  for (std::size_t i = 0; i < r.array("constraints").size(); ++i)
+    e.constraints.push_back(measuredFromJson(r.item("constraints", i)));
   return e;
 }
 

@@ -1,10 +1,12 @@
 #pragma once
 // One evaluation of a tune candidate: the base mode with the searched keys set, every distinct
-// run of the objective terms and constraints (run once each, in parallel over `jobs` threads,
-// each run single-threaded and deterministic), then the terms' means, the constraints' worst
-// values, the objective and the constraint violation. The result does not depend on `jobs`:
-// runs land in fixed slots and are combined in spec order.
+// run of the objective terms and constraints (run once each by a RunBackend: a pool of `jobs`
+// threads, or the ranks of an MPI job; each run single-threaded and deterministic), then the
+// terms' means, the constraints' worst values, the objective and the constraint violation. The
+// result does not depend on the backend or `jobs`: runs land in fixed slots and are combined in
+// spec order.
 #include <atomic>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -48,9 +50,46 @@ struct Evaluation {
   double wall_s = 0;             // [s]
 };
 
+// Which of the evaluator's two run lists a batch is of.
+enum class RunList { kSearch = 0, kValidation = 1 };
+
+// One evaluation's distinct runs, as tasks 0..tasks-1 (a task is one simulation and gives the
+// outcomes of every metric asked of it). A backend may run a task here through `run_here`, or
+// elsewhere from (list, values, index) alone: an Evaluator of the same spec there gives the same
+// outcomes (Evaluator::runTask).
+struct RunBatch {
+  RunList list = RunList::kSearch;
+  const std::vector<double>* values = nullptr;  // the candidate (empty: the base mode) [keys' units]
+  std::size_t tasks = 0;                        // [-]
+  std::function<std::vector<RunOutcome>(std::size_t)> run_here;
+};
+
+// Where the tasks of a batch are simulated. Results go to out[task], whatever order they finish
+// in, so every backend gives the same evaluation. Returns false when `stop` was set before every
+// task ran; rethrows a task's exception (bad input, such as a track file that does not load).
+class RunBackend {
+ public:
+  virtual ~RunBackend() = default;
+  virtual bool run(const RunBatch& batch, std::vector<std::vector<RunOutcome>>& out,
+                   const std::atomic<bool>* stop) = 0;
+  virtual std::string describe() const = 0;  // "2 jobs", "3 MPI worker ranks": the progress line
+};
+
+// The local backend: `jobs` threads (this one included) take tasks in order.
+class ThreadPoolBackend : public RunBackend {
+ public:
+  explicit ThreadPoolBackend(int jobs) : jobs_(jobs) {}
+  bool run(const RunBatch& batch, std::vector<std::vector<RunOutcome>>& out, const std::atomic<bool>* stop) override;
+  std::string describe() const override;
+
+ private:
+  int jobs_;
+};
+
 struct EvaluatorSettings {
-  int jobs = 1;                  // worker threads for the runs of one evaluation [-]
+  int jobs = 1;                  // worker threads for the runs of one evaluation (no `backend`) [-]
   double run_wall_limit_s = 600; // watchdog of one run [s] (a pathological candidate only)
+  RunBackend* backend = nullptr; // where runs are simulated; nullptr: a ThreadPoolBackend of `jobs`
 };
 
 class Evaluator {
@@ -73,30 +112,50 @@ class Evaluator {
   // Simulations per evaluation (a run both a term and a constraint measure counts once) [-].
   std::size_t runsPerEvaluation() const;
 
+  // Task `task` of `list` (RunBatch) for `mode`: one simulation, the outcome of each metric asked
+  // of it. What a backend runs, here or on another MPI rank. Throws on bad input.
+  std::vector<RunOutcome> runTask(RunList list, const std::shared_ptr<const esp::ModeSettings>& mode,
+                                  std::size_t task) const;
+  // Tasks of a list [-].
+  std::size_t tasks(RunList list) const { return plan(list).simulate.size(); }
+  RunBackend& backend() { return *backend_; }
+
  private:
   struct RunSpec {
     RunSettings settings;
     std::string label;
     std::string metric;
   };
+  // A run list and its tasks: runs with the same label (a term and a constraint measuring one
+  // run) are one simulation.
+  struct RunPlan {
+    std::vector<RunSpec> runs;
+    std::vector<std::size_t> simulate;             // task -> its first run
+    std::vector<std::vector<std::size_t>> of_task; // task -> its runs, in run order
+    void index();
+  };
+  const RunPlan& plan(RunList list) const { return list == RunList::kSearch ? search_ : validation_; }
   // Run indices of each term / constraint.
   std::vector<std::size_t> addRuns(const RunSet& set, const std::string& metric, std::vector<RunSpec>& runs);
-  bool runAll(const esp::ModeSettings& mode, const std::vector<RunSpec>& runs, std::vector<RunOutcome>& out,
-              const std::atomic<bool>* stop);
+  bool runAll(const esp::ModeSettings& mode, RunList list, const std::vector<double>& values,
+              std::vector<RunOutcome>& out, const std::atomic<bool>* stop);
   void combine(const std::vector<ObjectiveTerm>& terms, const std::vector<std::vector<std::size_t>>& term_runs,
                const std::vector<RunOutcome>& outcomes, Evaluation& out) const;
 
   const TuneSpec& spec_;
   EvaluatorSettings settings_;
   TrackLibrary& library_;
-  std::vector<RunSpec> runs_;             // distinct runs of terms and constraints
+  std::unique_ptr<RunBackend> own_backend_;  // when settings_.backend is null
+  RunBackend* backend_ = nullptr;
+  RunPlan search_;                        // distinct runs of terms and constraints
   std::vector<std::vector<std::size_t>> term_runs_, constraint_runs_;
-  std::vector<RunSpec> validation_runs_;
+  RunPlan validation_;
   std::vector<std::vector<std::size_t>> validation_term_runs_;
 };
 
 nlohmann::json toJson(const Evaluation& e, const TuneSpec& spec);
-// Reads an evaluation back from tune's journal (throws nlohmann::json::exception on a broken entry).
-Evaluation evaluationFromJson(const nlohmann::json& j);
+// Reads an evaluation back from tune's journal, as toJson wrote it. Throws esplab::LoadError naming
+// `file`, `where` ("line 4") and the key path of a missing key or a value of the wrong type.
+Evaluation evaluationFromJson(const nlohmann::json& j, const std::string& file, const std::string& where);
 
 }  // namespace game::tune

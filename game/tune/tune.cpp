@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "common/atomic_file.h"
+#include "common/json_reader.h"
 #include "common/load_error.h"
 #include "common/text_file.h"
 #include "game/tune/tune_report.h"
@@ -50,9 +51,7 @@ double toUnit(const TuneParameter& p, double v) {
 
 double baseValue(const TuneSpec& spec, const TuneParameter& p) {
   // The base mode's value in the key's unit, read back from its file form.
-  const json j = esp::modeToJson(spec.base);
-  const std::size_t dot = p.key.find('.');
-  return dot == std::string::npos ? j.at(p.key).get<double>() : j.at(p.key.substr(0, dot)).at(p.key.substr(dot + 1)).get<double>();
+  return esp::modeValue(spec.base, p.key);
 }
 
 // Best of the optimiser's evaluations: one whose runs all completed before one that failed (a
@@ -265,13 +264,60 @@ std::string nowStamp() {
 std::string tuneSpecPath(const std::string& out_dir) { return (fs::path(out_dir) / "spec.json").string(); }
 
 void restoreSpecIdentity(TuneSpec& spec, const std::string& out_dir) {
-  const fs::path path = fs::path(out_dir) / "tune.json";
-  std::ifstream in(path);
-  const json j = json::parse(in, nullptr, false);
-  if (j.is_discarded() || !j.contains("spec_name")) return;
-  spec.name = j.value("spec_name", spec.name);
-  spec.file = j.value("spec_file", spec.file);
+  // A tune folder has tune.json from its start ("running"): without it the outputs would be
+  // named after spec.json, so a folder without a readable one is refused, not guessed at.
+  const std::string path = (fs::path(out_dir) / "tune.json").string();
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec))
+    throw esplab::LoadError(path, "", "missing (a tune folder has it from its start: is this a tune folder?)");
+  const json j = esplab::parseJsonText(esplab::readTextFile(path), path);
+  esplab::JsonReader r(j, path);
+  r.string("spec_name", spec.name);
+  if (!r.has("spec_name")) r.fail("spec_name", "missing required key");
+  r.string("spec_file", spec.file);
+  if (!r.has("spec_file")) r.fail("spec_file", "missing required key");
+  if (spec.name.empty()) r.fail("spec_name", "expected the spec's name, not \"\"");
 }
+
+namespace {
+
+// The journal of an interrupted tune. Every line is one whole evaluation, except that a kill
+// mid-write can cut the last one short (it has no newline yet): the replay ends there. Any other
+// damage is refused with the line and key, since replaying past it would silently rerun.
+std::vector<Evaluation> readJournal(const std::string& path, const TuneSpec& spec) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec))
+    throw esplab::LoadError(path, "", "missing (a tune folder has it from its start: is this a tune folder?)");
+  const std::string text = esplab::readTextFile(path);
+  std::vector<Evaluation> out;
+  std::size_t at = 0;
+  for (int line = 1; at < text.size(); ++line) {
+    const std::size_t end = text.find('\n', at);
+    const bool whole = end != std::string::npos;
+    const std::string body = text.substr(at, whole ? end - at : std::string::npos);
+    at = whole ? end + 1 : text.size();
+    const std::string where = "line " + std::to_string(line);
+    const json j = json::parse(body, nullptr, false);
+    if (j.is_discarded()) {
+      if (!whole) break;  // cut by a kill
+      throw esplab::LoadError(path, where, "not a JSON evaluation (a damaged journal; the tune must start again)");
+    }
+    Evaluation e = evaluationFromJson(j, path, where);
+    if (e.index != int(out.size()))
+      throw esplab::LoadError(path, where + ": index", "is " + std::to_string(e.index) + ", expected " +
+                                                           std::to_string(out.size()) + " (entries are in order)");
+    const std::size_t n = spec.parameters.size();
+    if (!e.values.empty() && e.values.size() != n)
+      throw esplab::LoadError(path, where + ": values", std::to_string(e.values.size()) + " values for the spec's " +
+                                                            std::to_string(n) + " parameters");
+    if (e.unit_point.size() != e.values.size())
+      throw esplab::LoadError(path, where + ": unit_point", "not one entry per value");
+    out.push_back(std::move(e));
+  }
+  return out;
+}
+
+}  // namespace
 
 TuneSummary runTune(const TuneSpec& spec, const std::string& spec_text, const TuneSettings& settings, std::ostream& err,
                     const std::atomic<bool>* stop) {
@@ -285,20 +331,13 @@ TuneSummary runTune(const TuneSpec& spec, const std::string& spec_text, const Tu
 
   EvaluatorSettings es;
   es.jobs = settings.jobs > 0 ? settings.jobs : int(std::max(1u, std::thread::hardware_concurrency()));
+  es.backend = settings.backend;
   TrackLibrary library;
   Evaluator evaluator(spec, es, library);
   Tuner t(spec, settings, err, stop, evaluator, journal_path);
 
   if (settings.resume) {
-    // The journal's whole lines; a line cut by a kill mid-write ends the replay there.
-    std::ifstream in(journal_path);
-    for (std::string line; std::getline(in, line);) {
-      try {
-        t.cached.push_back(evaluationFromJson(json::parse(line)));
-      } catch (const json::exception&) {
-        break;
-      }
-    }
+    t.cached = readJournal(journal_path, spec);
     t.rewriteJournal();
   } else {
     esplab::writeFileAtomic(tuneSpecPath(summary.out_dir), spec_text);
@@ -309,7 +348,7 @@ TuneSummary runTune(const TuneSpec& spec, const std::string& spec_text, const Tu
   }
   if (settings.progress)
     err << "tune: " << spec.name << ": " << spec.parameters.size() << " parameters, "
-        << evaluator.runsPerEvaluation() << " runs per evaluation, " << es.jobs << " jobs"
+        << evaluator.runsPerEvaluation() << " runs per evaluation, " << evaluator.backend().describe()
         << (t.cached.empty() ? "" : ", " + std::to_string(t.cached.size()) + " evaluations in the journal") << "\n";
 
   // 1. The base mode as it is: the "before" of every table.
@@ -389,7 +428,8 @@ TuneSummary runTune(const TuneSpec& spec, const std::string& spec_text, const Tu
                     {"runs_per_evaluation", evaluator.runsPerEvaluation()},
                     {"wall_s", summary.wall_s},
                     {"evaluations_per_min", summary.evaluations_per_min},
-                    {"jobs", es.jobs}};
+                    {"jobs", es.jobs},
+                    {"backend", evaluator.backend().describe()}};
   esplab::writeFileAtomic((fs::path(summary.out_dir) / "tune.json").string(), tune.dump(2) + "\n");
 
   if (!t.interrupted && best && baseline) {

@@ -30,6 +30,7 @@ struct TuneSettings {
   int max_evaluations = 0;     // > 0: cap each stage's budget so the total stays within this [-]
   bool progress = true;        // a line per evaluation on the error stream
   bool plots = true;           // convergence and sensitivity plots
+  RunBackend* backend = nullptr;  // where the runs are simulated (the MPI ranks); nullptr: `jobs` threads
 };
 
 struct TuneSummary {

@@ -138,13 +138,10 @@ void writeTuneReport(const TuneReportInput& in, const std::string& dir) {
     << num(wall) << " s of evaluation wall time; best #" << in.best.index << (in.best.feasible ? "" : " (infeasible)")
     << ": objective " << num(in.baseline.objective) << " → " << num(in.best.objective) << ".</p>\n";
   h << "<h2>Parameters</h2>\n<table><tr><th>key</th><th>min</th><th>max</th><th>scale</th><th>base</th><th>tuned</th></tr>\n";
-  const esplab::Json base_json = esp::modeToJson(s.base);
   for (std::size_t i = 0; i < s.parameters.size(); ++i) {
     const TuneParameter& p = s.parameters[i];
-    const std::size_t dot = p.key.find('.');
-    const esplab::Json& v = dot == std::string::npos ? base_json.at(p.key) : base_json.at(p.key.substr(0, dot)).at(p.key.substr(dot + 1));
     h << "<tr><td>" << esc(p.key) << "</td><td>" << num(p.lower) << "</td><td>" << num(p.upper) << "</td><td>"
-      << (p.log_scale ? "log" : "linear") << "</td><td>" << num(v.get<double>()) << "</td><td>"
+      << (p.log_scale ? "log" : "linear") << "</td><td>" << num(esp::modeValue(s.base, p.key)) << "</td><td>"
       << num(i < in.best.values.size() ? in.best.values[i] : NAN) << "</td></tr>\n";
   }
   h << "</table>\n";

@@ -240,3 +240,24 @@ TEST(ModeKeys, WithModeValuesSetsKeysInTheirUnitAndChecksLikeTheLoader) {
 }
 
 }  // namespace
+
+// modeJsonAt / modeValue: the one walk of a dotted key path, for every path modeKeys lists.
+TEST(ModeKeys, ModeValueReadsEveryNumericKeyPathInItsUnit) {
+  ModeSettings m;
+  m.tcs.slip_target = 0.125;
+  m.ecu_rate_hz = 500;
+  EXPECT_DOUBLE_EQ(esp::modeValue(m, "tcs.slip_target_pct"), 12.5);  // the file's unit: %
+  EXPECT_DOUBLE_EQ(esp::modeValue(m, "ecu_rate_hz"), 500);
+  const esplab::Json saved = esp::modeToJson(m);
+  for (const esp::ModeKey& k : esp::modeKeys()) {
+    const esplab::Json& v = esp::modeJsonAt(saved, k.path);
+    EXPECT_EQ(v.is_number(), k.is_number) << k.path;
+    if (k.is_number) {
+      EXPECT_EQ(esp::modeValue(m, k.path), v.get<double>()) << k.path;
+    }
+  }
+  EXPECT_THROW(esp::modeValue(m, "tcs.slip_target"), esplab::LoadError);
+  EXPECT_THROW(esp::modeValue(m, "tcs"), esplab::LoadError);  // a group, not a number
+  EXPECT_THROW(esp::modeValue(m, "tcs.slip_target_pct.x"), esplab::LoadError);
+  EXPECT_THROW(esp::modeValue(m, "abs.enabled"), esplab::LoadError);
+}

@@ -36,4 +36,19 @@ TEST(CliTune, TinyTuneWritesAModeFileRunAccepts) {
   EXPECT_EQ(run.code, 0) << run.output;
 }
 
+TEST(CliTune, DamagedJournalOnResumeExitsTwoNamingFileAndLine) {
+  const auto dir = cli_test::tempDir("tune_damaged");
+  const auto spec = dir / "tiny.json";
+  std::ofstream(spec) << R"({"base_mode": "abs", "parameters": [{"key": "abs.slip_release_pct", "min": 10, "max": 20}],
+    "objective": [{"manoeuvre": "brake", "mu": [1.0], "speed_kmh": 40, "metric": "distance_ratio"}],
+    "optimiser": {"local": {"algorithm": "LN_BOBYQA", "evaluations": 2}}})";
+  const auto out = dir / "out";
+  ASSERT_EQ(cli_test::esplab("tune -q --no-plots " + spec.string() + " --out " + out.string()).code, 0);
+  std::ofstream(out / "evaluations.jsonl", std::ios::app) << "{\"index\": 3, \"stage\": 7}\n";
+  const cli_test::Outcome o = cli_test::esplab("tune -q --resume " + out.string());
+  EXPECT_EQ(o.code, 2) << o.output;
+  EXPECT_NE(o.output.find((out / "evaluations.jsonl").string() + ": line "), std::string::npos) << o.output;
+  EXPECT_EQ(std::count(o.output.begin(), o.output.end(), '\n'), 1) << o.output;
+}
+
 }  // namespace

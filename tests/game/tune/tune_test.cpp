@@ -6,12 +6,14 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <sstream>
 
 #include "esp/mode.h"
 #include "game/manoeuvres/manoeuvres.h"
 #include "game/manoeuvres/track_library.h"
+#include "common/load_error.h"
 #include "game/tune/metrics.h"
 
 namespace {
@@ -142,6 +144,110 @@ TEST(Tune, AStopBeforeTheFirstEvaluationLeavesAResumableFolder) {
   EXPECT_TRUE(t.mode_file.empty());
   EXPECT_TRUE(fs::exists(tuneSpecPath(dir.string())));
   EXPECT_EQ(nlohmann::json::parse(std::ifstream(dir / "tune.json"))["status"], "interrupted");
+}
+
+// The damaged-folder corpus for --resume, in the style of tests/game/cli/bad_input_test.cpp: each
+// case damages one file of a finished tune's folder; resuming must refuse it with a LoadError
+// that names the file, the line and key, and the problem (the CLI prints it and exits 2), and
+// must not touch the journal. Only a last line cut short by a kill (no newline) is not damage.
+struct DamagedCase {
+  std::string name;
+  std::string file;                                  // the file damaged, in the folder
+  std::function<std::string(std::vector<std::string>)> damage;  // journal lines -> new content
+  std::string where;                                 // the line and key the error must name
+  std::string reason;                                // a word of the reason it must give
+};
+
+std::string joined(const std::vector<std::string>& lines) {
+  std::string s;
+  for (const std::string& l : lines) s += l + "\n";
+  return s;
+}
+
+// Journal line i with `key` (a JSON pointer) set to `value`.
+std::vector<std::string> withKey(std::vector<std::string> lines, std::size_t i, const std::string& pointer,
+                                 const nlohmann::json& value) {
+  nlohmann::json j = nlohmann::json::parse(lines.at(i));
+  if (value.is_discarded()) j.erase(pointer.substr(1));
+  else j[nlohmann::json::json_pointer(pointer)] = value;
+  lines[i] = j.dump();
+  return lines;
+}
+
+TEST(Tune, ResumeRefusesADamagedFolderNamingTheFileLineAndKey) {
+  const fs::path good = tempDir("damaged_source");
+  tune(good, 2);
+  const nlohmann::json gone = nlohmann::json(nlohmann::json::value_t::discarded);
+  const std::vector<DamagedCase> cases = {
+      {"garbage_line", "evaluations.jsonl", [](auto l) { l[2] = "{\"index\": 2, oops"; return joined(l); }, "line 3",
+       "not a JSON evaluation"},
+      {"not_an_object", "evaluations.jsonl", [](auto l) { l[1] = "[1, 2]"; return joined(l); }, "line 2",
+       "expected an object"},
+      {"missing_key", "evaluations.jsonl", [&](auto l) { return joined(withKey(l, 1, "/objective", gone)); },
+       "line 2: objective", "missing required key"},
+      {"wrong_type", "evaluations.jsonl", [](auto l) { return joined(withKey(l, 1, "/feasible", "yes")); },
+       "line 2: feasible", "expected true or false"},
+      {"nested_wrong_type", "evaluations.jsonl",
+       [](auto l) { return joined(withKey(l, 0, "/terms/0/runs/1/value", "fast")); },
+       "line 1: terms[0].runs[1].value", "expected a number"},
+      {"out_of_order", "evaluations.jsonl", [](auto l) { return joined(withKey(l, 1, "/index", 4)); },
+       "line 2: index", "expected 1"},
+      {"values_of_another_spec", "evaluations.jsonl",
+       [](auto l) { return joined(withKey(l, 2, "/values", nlohmann::json::array({10.0}))); }, "line 3: values",
+       "parameters"},
+      {"journal_missing", "evaluations.jsonl", nullptr, "", "missing"},
+  };
+  for (const DamagedCase& c : cases) {
+    SCOPED_TRACE(c.name);
+    const fs::path dir = tempDir("damaged_" + c.name);
+    fs::copy(good, dir);
+    const fs::path file = dir / c.file;
+    if (c.damage) std::ofstream(file, std::ios::trunc | std::ios::binary) << c.damage(journalLines(good));
+    else fs::remove(file);
+    const std::string before = c.damage ? std::string(std::istreambuf_iterator<char>(std::ifstream(file).rdbuf()), {}) : "";
+    try {
+      tune(dir, 1, true);
+      ADD_FAILURE() << "resumed a damaged folder";
+    } catch (const esplab::LoadError& e) {
+      EXPECT_EQ(e.file(), file.string()) << e.what();
+      EXPECT_NE(e.where().find(c.where), std::string::npos) << e.what();
+      EXPECT_NE(e.reason().find(c.reason), std::string::npos) << e.what();
+    }
+    if (c.damage) {
+      EXPECT_EQ(std::string(std::istreambuf_iterator<char>(std::ifstream(file).rdbuf()), {}), before);
+    }
+  }
+
+  // tune.json names the outputs of a resumed tune (restoreSpecIdentity): damaged, it is refused.
+  const std::vector<std::pair<std::string, std::pair<std::string, std::string>>> identity = {
+      {"{\"spec_name\": \"tiny\",", {"", "invalid JSON"}},
+      {"{\"spec_file\": \"tiny.json\"}", {"spec_name", "missing required key"}},
+      {"{\"spec_name\": 3, \"spec_file\": \"tiny.json\"}", {"spec_name", "expected a string"}},
+      {"[]", {"", "expected an object"}},
+  };
+  for (const auto& [text, expected] : identity) {
+    SCOPED_TRACE(text);
+    const fs::path dir = tempDir("damaged_identity");
+    fs::copy(good, dir);
+    std::ofstream(dir / "tune.json", std::ios::trunc) << text;
+    TuneSpec spec = parseTuneSpec(kSpec, "spec.json", registryCatalogue());
+    try {
+      restoreSpecIdentity(spec, dir.string());
+      ADD_FAILURE() << "read a damaged tune.json";
+    } catch (const esplab::LoadError& e) {
+      EXPECT_EQ(e.file(), (dir / "tune.json").string()) << e.what();
+      EXPECT_NE(e.where().find(expected.first), std::string::npos) << e.what();
+      EXPECT_NE(e.reason().find(expected.second), std::string::npos) << e.what();
+    }
+  }
+  const fs::path no_identity = tempDir("no_identity");
+  fs::copy(good, no_identity);
+  fs::remove(no_identity / "tune.json");
+  TuneSpec spec = parseTuneSpec(kSpec, "spec.json", registryCatalogue());
+  EXPECT_THROW(restoreSpecIdentity(spec, no_identity.string()), esplab::LoadError);
+  // The undamaged folder's identity is the tune's own.
+  restoreSpecIdentity(spec, good.string());
+  EXPECT_EQ(spec.name, "tiny");
 }
 
 }  // namespace
