@@ -40,7 +40,7 @@ std::string mpirun(int ranks) {
 }
 
 // Search and validation runs, a constraint sharing a run with the objective: both run lists and
-// a task giving two metrics. Two stops per evaluation, 1 + 5 + 3 + 2 evaluations at most.
+// a task giving two metrics. Two stops per evaluation, 1 + GLOBAL + 3 + 2 evaluations at most.
 const std::string kSpecText = R"({
   "description": "test: MPI equals local",
   "base_mode": "abs",
@@ -51,14 +51,15 @@ const std::string kSpecText = R"({
   "objective": [{"manoeuvre": "brake", "mu": [0.4, 1.0], "speed_kmh": SPEED, "metric": "distance_ratio"}],
   "constraints": [{"manoeuvre": "brake", "mu": [1.0], "speed_kmh": SPEED, "metric": "max_lock_duration_s", "max": 0.2}],
   "validation": [{"manoeuvre": "brake", "mu": [0.7], "speed_kmh": SPEED, "metric": "stopping_distance_m"}],
-  "optimiser": {"global": {"algorithm": "GN_CRS2_LM", "evaluations": 5},
+  "optimiser": {"global": {"algorithm": "GN_CRS2_LM", "evaluations": GLOBAL},
                 "local": {"algorithm": "LN_BOBYQA", "evaluations": 3}, "seed": 11}
 })";
 
-// The spec with its stops from `speed_kmh`.
-std::string spec(int speed_kmh) {
+// The spec with its stops from `speed_kmh` and `global` evaluations in the global stage.
+std::string spec(int speed_kmh, int global = 5) {
   std::string s = kSpecText;
   for (std::size_t at; (at = s.find("SPEED")) != std::string::npos;) s.replace(at, 5, std::to_string(speed_kmh));
+  s.replace(s.find("GLOBAL"), 6, std::to_string(global));
   return s;
 }
 
@@ -165,15 +166,18 @@ bool waitFor(F done, double seconds) {
 }
 
 TEST_F(CliTuneMpi, SigtermToMpirunLeavesAFolderResumeFinishesIntoTheSameResult) {
-  // Longer stops (~0.2 s of work each), so the signal lands mid-tune.
-  std::ofstream(spec_) << spec(70);
+  // Longer stops (~0.1 s of work each) and a longer global stage, so the signal lands mid-tune:
+  // mpirun passes SIGTERM on to the ranks only 1-2 s after it gets it.
+  std::ofstream(spec_) << spec(100, 40);
   const cli_test::Outcome local =
       cli_test::esplab("tune -q --no-plots " + spec_.string() + " --out " + (dir_ / "local").string());
   ASSERT_EQ(local.code, 0) << local.output;
   const std::size_t full = journal(dir_ / "local").size();
 
   const fs::path out = dir_ / "killed", pid = dir_ / "pid", rc = dir_ / "rc";
-  const std::string cmd = mpirun(2) + " tune -q --no-plots " + spec_.string() + " --out " + out.string();
+  // Without `timeout`, so that $! is mpirun itself (a signal to timeout does not reach the ranks).
+  const std::string cmd = kMpiEnv + " " + kMpiexec + " -np 2 --oversubscribe " + cli_test::binary() +
+                          " tune -q --no-plots " + spec_.string() + " --out " + out.string();
   // In the background, with mpirun's pid (the process Ctrl-C reaches) and its exit code in files.
   ASSERT_EQ(std::system(("(" + cmd + " > " + (dir_ / "log").string() + " 2>&1 & echo $! > " + pid.string() +
                          "; wait $!; echo $? > " + rc.string() + ") &")
@@ -187,6 +191,8 @@ TEST_F(CliTuneMpi, SigtermToMpirunLeavesAFolderResumeFinishesIntoTheSameResult) 
   ASSERT_TRUE(waitFor([&] { return !cli_test::slurp(rc).empty(); }, 60)) << "mpirun did not end after SIGTERM";
   const std::size_t kept = journal(out).size();
   EXPECT_LT(kept, full) << "the tune finished before the signal: nothing was interrupted";
+  const auto status = nlohmann::json::parse(std::ifstream(out / "tune.json"))["status"];
+  EXPECT_EQ(status, "interrupted") << "rank 0 did not write its folder on the signal";
 
   const cli_test::Outcome resumed = cli_test::shell(mpirun(2) + " tune -q --no-plots --resume " + out.string());
   ASSERT_EQ(resumed.code, 0) << resumed.output << cli_test::slurp(dir_ / "log");
