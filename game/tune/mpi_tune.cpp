@@ -260,6 +260,8 @@ std::vector<int> Session::ranksThatFailed(bool ok) {
   std::vector<int> failed;
   for (int r = 0; r < size_; ++r)
     if (!all[std::size_t(r)]) failed.push_back(r);
+  // Every rank sees the same list and ends now: no worker will serve, so none waits for a quit.
+  if (!failed.empty()) finished_ = true;
   return failed;
 }
 
