@@ -3,6 +3,12 @@ SHELL := /bin/bash
 JOBS ?= $(shell nproc)
 BUILD ?= build
 SAN_BUILD ?= build-sanitize
+# The sanitizer and fuzz builds: -O1 with line tables only. With ASan and UBSan, -O2 -g compiles a
+# gtest file 2.5x slower than -O1 -g1 (461 s against 186 s for tests/game/batch/compare_test.cpp
+# on the loaded 2-core machine), and line tables are all a sanitizer's stack trace needs. The
+# test programs themselves build at -O0 (tests/CMakeLists.txt): their code is glue, the
+# simulation they drive lives in the libraries.
+SAN_FLAGS ?= -O1 -g1 -DNDEBUG
 
 # Debian 12 packages the build, the tests and the reports need.
 DEB_PACKAGES := build-essential cmake pkg-config libbullet-dev libeigen3-dev nlohmann-json3-dev \
@@ -39,7 +45,8 @@ test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
 test-sanitize: deps
-	cmake -S . -B $(SAN_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DESPLAB_SANITIZE=ON -DESPLAB_BENCHMARKS=OFF
+	cmake -S . -B $(SAN_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DESPLAB_SANITIZE=ON -DESPLAB_BENCHMARKS=OFF \
+	  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="$(SAN_FLAGS)"
 	cmake --build $(SAN_BUILD) -j $(JOBS)
 	cd $(SAN_BUILD) && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
 	  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp \
@@ -68,7 +75,8 @@ fuzz-deps: deps
 
 # Each parser's libFuzzer target for FUZZ_S seconds (fuzz/run); fails on any finding.
 fuzz: fuzz-deps
-	cmake -S . -B $(FUZZ_BUILD) -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo -DESPLAB_FUZZ=ON
+	cmake -S . -B $(FUZZ_BUILD) -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo -DESPLAB_FUZZ=ON \
+	  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="$(SAN_FLAGS)"
 	cmake --build $(FUZZ_BUILD) -j $(JOBS)
 	FUZZ_S=$(FUZZ_S) fuzz/run $(FUZZ_BUILD) $(FUZZ_TARGETS)
 

@@ -1,4 +1,12 @@
 include(GoogleTest)
+# Under the sanitizers a test program's own code builds at -O0: gtest's macros are what makes a
+# test file slow to compile with ASan/UBSan (5x -O0's time at -O2 -g), and the simulation the
+# tests drive is in the libraries, which keep the build's -O1.
+function(esplab_sanitized_test_flags target)
+  if(ESPLAB_SANITIZE)
+    target_compile_options(${target} PRIVATE -O0)
+  endif()
+endfunction()
 # One test program per module; sources mirror the module's files (tests/esp/abs_test.cpp for esp/abs.cpp).
 # `dir` is the source folder under test (game/sim); its test program is game_sim_tests.
 function(esplab_module_tests dir lib)
@@ -10,6 +18,7 @@ function(esplab_module_tests dir lib)
     target_compile_definitions(${name}_tests PRIVATE ESPLAB_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
       ESPLAB_BINARY_DIR="${CMAKE_BINARY_DIR}")
     gtest_discover_tests(${name}_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+    esplab_sanitized_test_flags(${name}_tests)
   endif()
 endfunction()
 esplab_module_tests(common esplab_common)
@@ -48,6 +57,7 @@ target_link_libraries(fuzz_regressions_tests PRIVATE esplab_sim esplab_input_evd
 target_compile_definitions(fuzz_regressions_tests PRIVATE ESPLAB_FUZZ_NO_MAIN
   ESPLAB_FUZZ_DIR="${CMAKE_SOURCE_DIR}/fuzz")
 gtest_discover_tests(fuzz_regressions_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+esplab_sanitized_test_flags(fuzz_regressions_tests)
 # The MPI tune test (tests/game/cli/cmd_tune_mpi_test.cpp) starts the build's esplab under this
 # launcher; without MPI it skips.
 if(ESPLAB_MPI)
