@@ -64,8 +64,8 @@ std::string lapBookKey(const std::string& batch_id, const std::string& run_id);
 nlohmann::json matrixIdentity(const CompareSettings& settings, const std::vector<RunSpec>& matrix);
 // FNV-1a 64 of the identity's canonical text, in hex.
 std::string fingerprintOf(const nlohmann::json& identity);
-// A shard.json as runCompare writes it, read strictly: the one reader of the record (merge;
-// --resume of a shard should use it too). Throws std::invalid_argument "<file>: <problem>" for a
+// A shard.json as runCompare writes it, read strictly: the one reader of the record (--merge,
+// and --resume of a shard). Throws std::invalid_argument "<file>: <problem>" for a
 // missing file, bad JSON, a missing or mistyped key, K outside 1..N, or a fingerprint that does
 // not match the matrix beside it.
 struct ShardRecord {

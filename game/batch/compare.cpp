@@ -593,21 +593,15 @@ CompareSummary runCompare(const CompareSettings& settings, TrackLibrary& library
   if (!settings.resume_dir.empty() && fs::exists(shard_file)) {
     // A resumed shard must be the same slice of the same matrix: mixing would leave runs of
     // other options in the shard, and the merge could not tell.
-    json found;
-    std::string was;  // "K/N" of the folder
-    try {
-      found = json::parse(readFile(shard_file));
-      was = std::to_string(found.at("shard").get<int>()) + "/" + std::to_string(found.at("of").get<int>());
-    } catch (const json::exception& e) {
-      throw std::invalid_argument(shard_file.string() + ": not a shard record (" + e.what() + ")");
-    }
+    const batch::ShardRecord found = batch::readShardRecord(shard_file);  // strict, as --merge reads it
+    const std::string was = found.spec.text();                            // "K/N" of the folder
     if (!shard.sharded())
       throw std::invalid_argument(settings.resume_dir + ": this folder is shard " + was +
                                   "; resume it with --shard " + was + " and its options");
     if (was != shard.text())
       throw std::invalid_argument(settings.resume_dir + ": this folder is shard " + was + ", not --shard " +
                                   shard.text());
-    const std::string diff = batch::identityDifference(shard_record["matrix"], found.value("matrix", json::object()));
+    const std::string diff = batch::identityDifference(shard_record["matrix"], found.identity);
     if (!diff.empty())
       throw std::invalid_argument(settings.resume_dir + ": shard " + was + " was started with other options (" +
                                   diff + ")");
