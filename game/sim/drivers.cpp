@@ -81,16 +81,16 @@ PathDriver::PathDriver(std::vector<PathPoint> path, bool closed, const PathDrive
 
 // Distance from sample a to the next sample b along the path: the arc-length difference, or the
 // chord where a closed path wraps from its last sample to its first.
-double PathDriver::gap(int a, int b) const {
-  const PathPoint &pa = path_[size_t(a)], &pb = path_[size_t(b)];
+double pathGap(const std::vector<PathPoint>& path, int a, int b) {
+  const PathPoint &pa = path[size_t(a)], &pb = path[size_t(b)];
   if (pb.s_m > pa.s_m) return pb.s_m - pa.s_m;
   return std::hypot(pb.x_m - pa.x_m, pb.y_m - pa.y_m);
 }
 
-int PathDriver::nearest(double x, double y) {
-  const int n = int(path_.size());
+int nearestPathIndex(const std::vector<PathPoint>& path, bool closed, double x, double y, int& hint) {
+  const int n = int(path.size());
   auto dist2 = [&](int i) {  // squared: same nearest point, no square root
-    const double ex = path_[size_t(i)].x_m - x, ey = path_[size_t(i)].y_m - y;
+    const double ex = path[size_t(i)].x_m - x, ey = path[size_t(i)].y_m - y;
     return ex * ex + ey * ey;
   };
   auto wholePath = [&] {
@@ -98,12 +98,12 @@ int PathDriver::nearest(double x, double y) {
     for (int i = 0; i < n; ++i)
       if (dist2(i) < best_d) {
         best_d = dist2(i);
-        hint_ = i;
+        hint = i;
       }
-    return hint_;
+    return hint;
   };
-  if (hint_ < 0) return wholePath();  // first call
-  int best = hint_;
+  if (hint < 0) return wholePath();  // first call
+  int best = hint;
   double best_d = 1e18;
   // Local search around the last index: the car moves a fraction of a sample per tick. After a
   // slide or a spin the nearest point may have jumped (across a hairpin, say): when the best
@@ -112,8 +112,8 @@ int PathDriver::nearest(double x, double y) {
   constexpr double kFar_m2 = 25;
   int best_d_index = 0;
   for (int d = -kBack; d <= kAhead; ++d) {
-    int i = hint_ + d;
-    if (closed_)
+    int i = hint + d;
+    if (closed)
       i = (i % n + n) % n;
     else if (i < 0 || i >= n)
       continue;
@@ -124,11 +124,15 @@ int PathDriver::nearest(double x, double y) {
       best_d_index = d;
     }
   }
-  const bool at_open_end = !closed_ && (best == 0 || best == n - 1);
+  const bool at_open_end = !closed && (best == 0 || best == n - 1);
   if (((best_d_index == -kBack || best_d_index == kAhead) && !at_open_end) || best_d > kFar_m2) return wholePath();
-  hint_ = best;
+  hint = best;
   return best;
 }
+
+double PathDriver::gap(int a, int b) const { return pathGap(path_, a, b); }
+
+int PathDriver::nearest(double x, double y) { return nearestPathIndex(path_, closed_, x, y, hint_); }
 
 input::DriverCommand PathDriver::command(const DriverView& view) {
   input::DriverCommand c;

@@ -23,6 +23,16 @@ struct PathPoint {
   double speed_limit_mps = 1e9;  // from curvature, μ and the braking/traction limits
 };
 
+// Distance from sample a to the next sample b along the path [m]; across the seam of a closed
+// path (s falls back to 0) the straight chord.
+double pathGap(const std::vector<PathPoint>& path, int a, int b);
+// The sample of `path` nearest (x, y). `hint` is the last answer (-1: none, search the whole
+// path) and is updated: the car moves a fraction of a sample per tick, so the search looks a
+// few samples back and more ahead of it. After a slide or a spin the nearest point may have
+// jumped (across a hairpin, say): when the best point lies on that window's edge or the car is
+// more than 5 m off, the whole path is searched.
+int nearestPathIndex(const std::vector<PathPoint>& path, bool closed, double x, double y, int& hint);
+
 struct PathDriverSettings {
   double aggressiveness = 1.0;       // 1.0 drives at the grip limit; > 1 asks for more [-]
   double mu = 1.0;                   // friction the driver expects [-]

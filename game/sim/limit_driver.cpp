@@ -124,52 +124,9 @@ LimitDriver::LimitDriver(std::vector<PathPoint> path, bool closed, const LimitDr
   path_length_ = path_.empty() ? 0 : path_.back().s_m;
 }
 
-double LimitDriver::gap(int a, int b) const {
-  const PathPoint &pa = path_[size_t(a)], &pb = path_[size_t(b)];
-  if (pb.s_m > pa.s_m) return pb.s_m - pa.s_m;
-  return std::hypot(pb.x_m - pa.x_m, pb.y_m - pa.y_m);
-}
+double LimitDriver::gap(int a, int b) const { return pathGap(path_, a, b); }
 
-int LimitDriver::nearest(double x, double y) {
-  const int n = int(path_.size());
-  auto dist2 = [&](int i) {
-    const double ex = path_[size_t(i)].x_m - x, ey = path_[size_t(i)].y_m - y;
-    return ex * ex + ey * ey;
-  };
-  auto wholePath = [&] {
-    double best_d = 1e18;
-    for (int i = 0; i < n; ++i)
-      if (dist2(i) < best_d) {
-        best_d = dist2(i);
-        hint_ = i;
-      }
-    return hint_;
-  };
-  if (hint_ < 0) return wholePath();
-  // Local search around the last index (the car moves a fraction of a sample per tick); the
-  // whole path after a jump (best on the window's edge, or more than 5 m off).
-  constexpr int kBack = 8, kAhead = 32;
-  constexpr double kFar_m2 = 25;
-  int best = hint_, best_d_index = 0;
-  double best_d = 1e18;
-  for (int d = -kBack; d <= kAhead; ++d) {
-    int i = hint_ + d;
-    if (closed_)
-      i = (i % n + n) % n;
-    else if (i < 0 || i >= n)
-      continue;
-    const double dd = dist2(i);
-    if (dd < best_d) {
-      best_d = dd;
-      best = i;
-      best_d_index = d;
-    }
-  }
-  const bool at_open_end = !closed_ && (best == 0 || best == n - 1);
-  if (((best_d_index == -kBack || best_d_index == kAhead) && !at_open_end) || best_d > kFar_m2) return wholePath();
-  hint_ = best;
-  return best;
-}
+int LimitDriver::nearest(double x, double y) { return nearestPathIndex(path_, closed_, x, y, hint_); }
 
 LimitDriver::Frenet LimitDriver::locate(double x, double y) {
   Frenet f;

@@ -146,6 +146,8 @@ TEST(Tire, AligningTorqueIsTheBrushModelsTrailTimesTheLateralForce) {
     if (-f.fy_n > fy_peak) fy_peak = -f.fy_n, alpha_fy_peak = a;
     if (f.mz_nm > mz_peak) mz_peak = f.mz_nm, alpha_mz_peak = a;
   }
+  // The pure brush model's Mz ∝ θ(1-θ)³ peaks at θ = 1/4 of the full-sliding slip; with this
+  // tyre's Magic Formula force under the trail the peak moves out a little, so 0.6 is a loose bound.
   EXPECT_LT(alpha_mz_peak, 0.6 * alpha_fy_peak) << "the wheel goes light before the grip peak";
   EXPECT_NEAR(tire.forces(0, std::tan(alpha_fy_peak), fz, 1.0).mz_nm, 0, 0.02 * mz_peak);
   EXPECT_DOUBLE_EQ(tire.forces(0, std::tan(2 * alpha_fy_peak), fz, 1.0).mz_nm, 0);

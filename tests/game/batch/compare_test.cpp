@@ -1,5 +1,6 @@
 // Tests of the compare job (game/compare.cpp): the matrix, determinism across job counts,
 // atomic output, resume, failed runs, and the telemetry CSV read-back.
+#include "tests/test_files.h"
 #include "game/batch/compare.h"
 
 #include <gtest/gtest.h>
@@ -27,19 +28,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path freshDir(const std::string& name) {
-  const fs::path d = fs::path(testing::TempDir()) / ("esplab_compare_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+fs::path freshDir(const std::string& name) { return test_files::freshDir(testing::TempDir(), "compare_" + name); }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using test_files::slurp;
 
 bool anyTemporary(const fs::path& dir) {
   for (const auto& e : fs::recursive_directory_iterator(dir))

@@ -1,6 +1,7 @@
 // compare --video (game/batch/compare_video.cpp): the rule that picks a manoeuvre's two most
 // different runs and their seconds, and a real tiny batch that writes a playable side-by-side MP4
 // which report.html shows, while a batch without --video writes the same results.json.
+#include "tests/test_files.h"
 #include "game/batch/compare_video.h"
 
 #include <gtest/gtest.h>
@@ -25,19 +26,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path freshDir(const std::string& name) {
-  const fs::path d = fs::path(testing::TempDir()) / ("esplab_video_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+fs::path freshDir(const std::string& name) { return test_files::freshDir(testing::TempDir(), "video_" + name); }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using test_files::slurp;
 
 // Streams in a media file as libavformat sees it; -1 if it cannot open it.
 int streamCount(const fs::path& p) {

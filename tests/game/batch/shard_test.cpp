@@ -13,6 +13,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "tests/test_files.h"
 #include "game/batch/compare.h"
 #include "game/manoeuvres/manoeuvre.h"
 #include "game/report/lap_book.h"
@@ -23,19 +24,9 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-fs::path freshDir(const std::string& name) {
-  const fs::path d = fs::path(testing::TempDir()) / ("esplab_shard_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+fs::path freshDir(const std::string& name) { return test_files::freshDir(testing::TempDir(), "shard_" + name); }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using test_files::slurp;
 
 // Files under `dir` (relative paths), for comparing two folders' layouts.
 std::set<std::string> filesUnder(const fs::path& dir) {

@@ -11,6 +11,8 @@
 #include <sstream>
 #include <string>
 
+#include "tests/test_files.h"
+
 namespace cli_test {
 
 struct Outcome {
@@ -52,19 +54,10 @@ inline const bool kPrivateLapBook = [] {
 
 // A fresh folder per test and process, so parallel ctest runs do not share files.
 // A file's whole contents as bytes ("" if it cannot be read), for byte-for-byte comparisons.
-inline std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using test_files::slurp;
 
 inline std::filesystem::path tempDir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("esplab_cli_" + name + "_" + std::to_string(::getpid()));
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
+  return test_files::freshDir(std::filesystem::temp_directory_path(), "cli_" + name);
 }
 
 }  // namespace cli_test
