@@ -158,10 +158,13 @@ void Vehicle::updateTerrainContact() {
   const bool want = terrain_contact_ ? clearance < 0.20 : clearance < 0.12;
   if (want == terrain_contact_) return;
   terrain_contact_ = want;
-  btBroadphaseProxy* proxy = getRigidBody()->getBroadphaseHandle();
-  proxy->m_collisionFilterMask = want ? (kGroupTerrain | kGroupCone) : kGroupCone;
-  world_.dynamics().getBroadphase()->getOverlappingPairCache()->cleanProxyFromPairs(
-      proxy, world_.dynamics().getDispatcher());
+  getRigidBody()->getBroadphaseHandle()->m_collisionFilterMask = want ? (kGroupTerrain | kGroupCone) : kGroupCone;
+  // The mask is only read when the broadphase adds a pair: a pair already in the cache lives on
+  // until the two AABBs part, and a terrain tile's AABB spans the whole tile, so the chassis
+  // went on being tested against every triangle under it for as long as it stayed on the tile
+  // (up to 70 % of the step in `esplab bench`). Re-creating the proxy drops every pair and lets
+  // the broadphase find again only those the new mask allows (cones at once, terrain when on).
+  world_.dynamics().refreshBroadphaseProxy(getRigidBody());
 }
 
 void Vehicle::updateCustom(double h, StepClock& clock) {

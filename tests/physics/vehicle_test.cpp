@@ -261,3 +261,50 @@ concept StockControls = requires(V& v) {
 };
 static_assert(!StockControls<physics::Vehicle>, "Vehicle hides btRaycastVehicle's setters");
 static_assert(StockControls<btRaycastVehicle>, "the check itself sees the stock setters");
+
+namespace {
+// Chassis-terrain pairs in the broadphase's pair cache: each one makes Bullet test the chassis
+// box against every terrain triangle under its AABB, every step.
+int chassisTerrainPairs(physics::World& world, const physics::Vehicle& vehicle) {
+  const btBroadphasePairArray& pairs = world.dynamics().getBroadphase()->getOverlappingPairCache()->getOverlappingPairArray();
+  const btBroadphaseProxy* chassis = vehicle.getRigidBody()->getBroadphaseHandle();
+  int n = 0;
+  for (int i = 0; i < pairs.size(); ++i) {
+    const btBroadphaseProxy* other = pairs[i].m_pProxy0 == chassis ? pairs[i].m_pProxy1
+                                     : pairs[i].m_pProxy1 == chassis ? pairs[i].m_pProxy0
+                                                                     : nullptr;
+    if (other && (other->m_collisionFilterGroup & physics::kGroupTerrain)) ++n;
+  }
+  return n;
+}
+}  // namespace
+
+// The chassis-terrain pair is switched off while the body is well clear of the ground (a third
+// or more of the step otherwise). The broadphase reads the filter mask only when it adds a pair,
+// so a pair found at the start lived on while the chassis stayed inside the terrain tile's AABB
+// (a tile's AABB spans its whole area and height range): on a 5° slope, for the whole drive.
+// The pair must be gone while the car drives clear of the ground, and back when the body comes
+// down onto it (here: turned over, dropped from 1 m onto its roof, which must hold it up).
+TEST(Vehicle, TheChassisTerrainPairExistsOnlyWhileTheBodyIsNearTheGround) {
+  Rig rig(physics_test::slopedGround(400, 5, 1.0), tracks::StartPose{-50, 0, 0, 0}, 15, 2);
+  physics::VehicleControls c;
+  c.throttle = 0.2;
+  rig.run(1.0, c);
+  EXPECT_EQ(chassisTerrainPairs(rig.world, rig.vehicle), 0);
+
+  btRigidBody* body = rig.vehicle.getRigidBody();
+  btTransform tr = body->getWorldTransform();
+  const btVector3 p = tr.getOrigin();
+  const double ground = rig.track.heightAt(p.x(), p.y());
+  tr.setBasis(btMatrix3x3(btQuaternion(btVector3(1, 0, 0), kPi)));
+  tr.setOrigin(btVector3(p.x(), p.y(), ground + 1.0));
+  body->setWorldTransform(tr);
+  body->setLinearVelocity(btVector3(0, 0, 0));
+  body->setAngularVelocity(btVector3(0, 0, 0));
+  rig.run(2.0, physics::VehicleControls{});
+  EXPECT_GE(chassisTerrainPairs(rig.world, rig.vehicle), 1);
+  const btVector3 q = body->getWorldTransform().getOrigin();
+  EXPECT_GT(q.z() - rig.track.heightAt(q.x(), q.y()), 0.2) << "the roof holds the car above the ground";
+  EXPECT_EQ(rig.vehicle.health().find("ground"), std::string::npos) << rig.vehicle.health();
+  EXPECT_NE(rig.vehicle.health().find("rolled over"), std::string::npos) << rig.vehicle.health();
+}
