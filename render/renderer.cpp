@@ -31,85 +31,63 @@ void main() {
 )";
 
 // Hemisphere ambient + sun + a Blinn highlight (paint and glass), exponential haze towards the
-// horizon colour so the far terrain melts into the sky.
-const char* kLitFs = R"(#version 300 es
-precision highp float;
-in vec3 v_world;
-in vec3 v_normal;
-in vec4 v_colour;
-uniform vec3 u_sun_dir;
-uniform vec3 u_sun;
-uniform vec3 u_sky_ambient;
-uniform vec3 u_ground_ambient;
-uniform vec3 u_eye;
-uniform vec3 u_fog_colour;
-uniform float u_fog_density;
-uniform vec4 u_tint;
-uniform vec3 u_emissive;
-uniform float u_unlit;
-uniform float u_specular;
-out vec4 frag;
-void main() {
-  vec3 n = normalize(v_normal);
-  vec3 albedo = v_colour.rgb * u_tint.rgb;
-  float diff = max(dot(n, u_sun_dir), 0.0);
-  vec3 amb = mix(u_ground_ambient, u_sky_ambient, 0.5 + 0.5 * n.z);
-  vec3 to_eye = normalize(u_eye - v_world);
-  vec3 h = normalize(to_eye + u_sun_dir);
-  vec3 lit = albedo * (amb + u_sun * diff);
-  if (u_specular > 0.0) {  // uniform branch: terrain skips the highlight entirely
-    float spec = diff > 0.0 ? u_specular * pow(max(dot(n, h), 0.0), 48.0) : 0.0;
-    float rim = u_specular * 0.35 * pow(1.0 - max(dot(n, to_eye), 0.0), 3.0);
-    lit += spec * u_sun + rim * u_sky_ambient;
-  }
-  vec3 c = mix(lit, albedo, u_unlit) + u_emissive;
-  float fog = 1.0 - exp(-u_fog_density * length(u_eye - v_world));
-  frag = vec4(mix(c, u_fog_colour, clamp(fog, 0.0, 1.0)), v_colour.a * u_tint.a);
-}
-)";
+// horizon colour so the far terrain melts into the sky. One function for both lit programs.
+#define ESPLAB_LIGHTING                                                                   \
+  "uniform vec3 u_sun_dir;\n"                                                             \
+  "uniform vec3 u_sun;\n"                                                                 \
+  "uniform vec3 u_sky_ambient;\n"                                                         \
+  "uniform vec3 u_ground_ambient;\n"                                                      \
+  "uniform vec3 u_eye;\n"                                                                 \
+  "uniform vec3 u_fog_colour;\n"                                                          \
+  "uniform float u_fog_density;\n"                                                        \
+  "uniform vec4 u_tint;\n"                                                                \
+  "uniform vec3 u_emissive;\n"                                                            \
+  "uniform float u_unlit;\n"                                                              \
+  "uniform float u_specular;\n"                                                           \
+  "vec3 shade(vec3 world, vec3 n, vec3 colour) {\n"                                       \
+  "  vec3 albedo = colour * u_tint.rgb;\n"                                                \
+  "  float diff = max(dot(n, u_sun_dir), 0.0);\n"                                         \
+  "  vec3 amb = mix(u_ground_ambient, u_sky_ambient, 0.5 + 0.5 * n.z);\n"                 \
+  "  vec3 to_eye = normalize(u_eye - world);\n"                                           \
+  "  vec3 h = normalize(to_eye + u_sun_dir);\n"                                           \
+  "  vec3 lit = albedo * (amb + u_sun * diff);\n"                                         \
+  "  if (u_specular > 0.0) {  // uniform branch: terrain skips the highlight entirely\n"  \
+  "    float spec = diff > 0.0 ? u_specular * pow(max(dot(n, h), 0.0), 48.0) : 0.0;\n"    \
+  "    float rim = u_specular * 0.35 * pow(1.0 - max(dot(n, to_eye), 0.0), 3.0);\n"       \
+  "    lit += spec * u_sun + rim * u_sky_ambient;\n"                                      \
+  "  }\n"                                                                                 \
+  "  vec3 c = mix(lit, albedo, u_unlit) + u_emissive;\n"                                  \
+  "  float fog = 1.0 - exp(-u_fog_density * length(u_eye - world));\n"                    \
+  "  return mix(c, u_fog_colour, clamp(fog, 0.0, 1.0));\n"                                \
+  "}\n"
+
+// Per pixel, for the car, cones and markings.
+const char* kLitFs =
+    "#version 300 es\n"
+    "precision highp float;\n"
+    "in vec3 v_world;\n"
+    "in vec3 v_normal;\n"
+    "in vec4 v_colour;\n"
+    "out vec4 frag;\n" ESPLAB_LIGHTING
+    "void main() { frag = vec4(shade(v_world, normalize(v_normal), v_colour.rgb), v_colour.a * u_tint.a); }\n";
 
 // The same light and haze per vertex (Gouraud), for the terrain and the road: their normals are
 // smooth and their cells a few metres, so the fragment shader only writes the interpolated
 // colour. llvmpipe shades every covered pixel on the CPU, and those two cover most of a frame.
-const char* kVertexLitVs = R"(#version 300 es
-layout(location = 0) in vec3 a_pos;
-layout(location = 1) in vec3 a_normal;
-layout(location = 2) in vec4 a_colour;
-uniform mat4 u_model;
-uniform mat4 u_viewproj;
-uniform mat3 u_normal_mat;
-uniform vec3 u_sun_dir;
-uniform vec3 u_sun;
-uniform vec3 u_sky_ambient;
-uniform vec3 u_ground_ambient;
-uniform vec3 u_eye;
-uniform vec3 u_fog_colour;
-uniform float u_fog_density;
-uniform vec4 u_tint;
-uniform vec3 u_emissive;
-uniform float u_unlit;
-uniform float u_specular;
-out vec4 v_colour;
-void main() {
-  vec4 w = u_model * vec4(a_pos, 1.0);
-  vec3 n = normalize(u_normal_mat * a_normal);
-  vec3 albedo = a_colour.rgb * u_tint.rgb;
-  float diff = max(dot(n, u_sun_dir), 0.0);
-  vec3 amb = mix(u_ground_ambient, u_sky_ambient, 0.5 + 0.5 * n.z);
-  vec3 to_eye = normalize(u_eye - w.xyz);
-  vec3 h = normalize(to_eye + u_sun_dir);
-  vec3 lit = albedo * (amb + u_sun * diff);
-  if (u_specular > 0.0) {
-    float spec = diff > 0.0 ? u_specular * pow(max(dot(n, h), 0.0), 48.0) : 0.0;
-    float rim = u_specular * 0.35 * pow(1.0 - max(dot(n, to_eye), 0.0), 3.0);
-    lit += spec * u_sun + rim * u_sky_ambient;
-  }
-  vec3 c = mix(lit, albedo, u_unlit) + u_emissive;
-  float fog = 1.0 - exp(-u_fog_density * length(u_eye - w.xyz));
-  v_colour = vec4(mix(c, u_fog_colour, clamp(fog, 0.0, 1.0)), a_colour.a * u_tint.a);
-  gl_Position = u_viewproj * w;
-}
-)";
+const char* kVertexLitVs =
+    "#version 300 es\n"
+    "layout(location = 0) in vec3 a_pos;\n"
+    "layout(location = 1) in vec3 a_normal;\n"
+    "layout(location = 2) in vec4 a_colour;\n"
+    "uniform mat4 u_model;\n"
+    "uniform mat4 u_viewproj;\n"
+    "uniform mat3 u_normal_mat;\n"
+    "out vec4 v_colour;\n" ESPLAB_LIGHTING
+    "void main() {\n"
+    "  vec4 w = u_model * vec4(a_pos, 1.0);\n"
+    "  v_colour = vec4(shade(w.xyz, normalize(u_normal_mat * a_normal), a_colour.rgb), a_colour.a * u_tint.a);\n"
+    "  gl_Position = u_viewproj * w;\n"
+    "}\n";
 
 const char* kVertexLitFs = R"(#version 300 es
 precision mediump float;
