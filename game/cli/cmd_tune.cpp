@@ -128,6 +128,8 @@ void addTuneCommand(CLI::App& app, int& exit_code) {
     std::cout << "tuned " << spec.parameters.size() << " parameters of " << spec.base.name << " in "
               << summary.evaluations << " evaluations (" << summary.replayed << " from the journal): objective "
               << summary.baseline.objective << " -> " << summary.best.objective
+              << (summary.base_kept ? ": the base mode was best; no candidate beat it (the mode file is the base mode)"
+                                    : "")
               << (summary.feasible ? "" : " (no candidate met every constraint)") << "\n";
     for (std::size_t i = 0; i < spec.parameters.size() && i < summary.best.values.size(); ++i)
       std::cout << "  " << spec.parameters[i].key << " = " << summary.best.values[i] << "\n";

@@ -75,6 +75,7 @@ struct Tuner {
   const std::atomic<bool>* stop;
   Evaluator& evaluator;
   std::string journal_path;
+  const Evaluation* result = nullptr;  // once chosen (the base mode when no candidate beat it)
   std::vector<Evaluation> cached;      // from the journal of an interrupted tune
   std::deque<Evaluation> done;         // this tune's evaluations, in order
   std::map<std::vector<double>, int> seen;  // unit point -> index in done (asked again: not rerun)
@@ -112,7 +113,7 @@ struct Tuner {
 
   void progress(const Evaluation& e, bool from_journal) {
     if (!settings.progress) return;
-    const Evaluation* best = bestSoFar();
+    const Evaluation* best = result ? result : bestSoFar();
     const bool optimiser_stage = e.stage == "global" || e.stage == "local";
     char where[96] = "";
     if (optimiser_stage) std::snprintf(where, sizeof where, " %s %d/%d", algorithm.c_str(), stage_count, stage_budget);
@@ -362,13 +363,30 @@ TuneSummary runTune(const TuneSpec& spec, const std::string& spec_text, const Tu
   if (const Evaluation* b = t.bestSoFar()) start = b->unit_point;
   if (baseline) t.runStage("local", spec.optimiser.local, start);
 
+  // The result: the best candidate, unless the base mode itself ranks before it (the same order:
+  // feasible first, then the penalised objective; a tie goes to the base, evaluation #0), so a tune
+  // never writes a mode worse than the one it started from. The base mode then stands as the result
+  // with its own values of the searched keys (unrounded: it is the mode that was evaluated).
   const Evaluation* best = t.bestSoFar();
+  if (best) summary.best_candidate = *best;
+  Evaluation base_as_best;
+  if (baseline && baseline->failure.empty() && (!best || better(*baseline, *best))) {
+    base_as_best = *baseline;
+    base_as_best.values.clear();
+    for (const TuneParameter& p : spec.parameters) base_as_best.values.push_back(baseValue(spec, p));
+    best = &base_as_best;
+    summary.base_kept = true;
+  }
   summary.evaluations = int(t.done.size());
   summary.replayed = t.replayed;
   summary.interrupted = t.interrupted;
   if (baseline) summary.baseline = *baseline;
   if (best) summary.best = *best;
   summary.feasible = best && best->feasible;
+  t.result = best;
+  if (settings.progress && summary.base_kept && !t.interrupted)
+    err << "tune: the base mode (#" << baseline->index << ", f " << baseline->penalised
+        << ") was best; no candidate beat it\n";
 
   // 4. The validation set, before and after.
   Evaluation validation_before, validation_after;
@@ -377,7 +395,8 @@ TuneSummary runTune(const TuneSpec& spec, const std::string& spec_text, const Tu
   if (best && !best->failure.empty()) best = nullptr;
   if (!t.interrupted && best && !spec.validation.empty()) {
     const Evaluation* vb = t.next("validation", {}, true);
-    const Evaluation* va = vb ? t.next("validation", best->unit_point, true) : nullptr;
+    // The base mode kept: its validation is the "after" as well (not run twice).
+    const Evaluation* va = !vb || summary.base_kept ? vb : t.next("validation", best->unit_point, true);
     if (vb && va) {
       validation_before = *vb;
       validation_after = *va;
@@ -392,12 +411,17 @@ TuneSummary runTune(const TuneSpec& spec, const std::string& spec_text, const Tu
   // The tuned mode file, loadable at once with --mode.
   json tuned_mode;
   if (best && !t.interrupted) {
-    const esp::ModeSettings m = evaluator.candidateMode(best->values);
+    // The base mode kept: the base mode itself, the settings evaluation #0 ran.
+    const esp::ModeSettings m = summary.base_kept ? spec.base : evaluator.candidateMode(best->values);
     tuned_mode = esp::modeToJson(m);
     tuned_mode["description"] = "Tuned by esplab tune " + spec.name + " from " + spec.base.name + ": " +
-                                (spec.description.empty() ? spec.name : spec.description);
-    json with_comment = {{"_comment", "ESP mode file written by `esplab tune " + spec.file +
-                                          "` (evaluation #" + std::to_string(best->index) + ")"}};
+                                (spec.description.empty() ? spec.name : spec.description) +
+                                (summary.base_kept ? " (the base mode was best; no candidate beat it)" : "");
+    json with_comment = {{"_comment", "ESP mode file written by `esplab tune " + spec.file + "` (evaluation #" +
+                                          std::to_string(best->index) +
+                                          (summary.base_kept ? ": the base mode " + spec.base.name +
+                                                                   " itself, since no candidate beat it)"
+                                                             : ")")}};
     with_comment.update(tuned_mode);
     summary.mode_file = (fs::path(summary.out_dir) / (spec.base.name + "-" + spec.name + ".json")).string();
     esplab::writeFileAtomic(summary.mode_file, with_comment.dump(2) + "\n");
@@ -421,6 +445,9 @@ TuneSummary runTune(const TuneSpec& spec, const std::string& spec_text, const Tu
   for (const Evaluation& e : t.done) evals.push_back(toJson(e, spec));
   tune["evaluations"] = evals;
   if (best) tune["best_index"] = best->index;
+  tune["base_kept"] = summary.base_kept;
+  if (summary.base_kept && !summary.best_candidate.stage.empty())
+    tune["best_candidate_index"] = summary.best_candidate.index;
   tune["feasible"] = summary.feasible;
   if (!summary.mode_file.empty()) tune["mode_file"] = fs::path(summary.mode_file).filename().string();
   tune["totals"] = {{"evaluations", summary.evaluations},
@@ -434,7 +461,8 @@ TuneSummary runTune(const TuneSpec& spec, const std::string& spec_text, const Tu
 
   if (!t.interrupted && best && baseline) {
     TuneReportInput in{spec, t.done, *baseline, *best, validated ? &validation_before : nullptr,
-                       validated ? &validation_after : nullptr, summary.mode_file, settings.plots};
+                       validated ? &validation_after : nullptr, summary.mode_file, settings.plots,
+                       summary.base_kept, summary.best_candidate.stage.empty() ? nullptr : &summary.best_candidate};
     writeTuneReport(in, summary.out_dir);
   }
   return summary;

@@ -1,7 +1,9 @@
 #pragma once
 // `esplab tune SPEC.json`: the thesis's hand tuning done by NLopt. A baseline evaluation of the
 // base mode, a global stage over the parameter box, a local stage from its best point, then the
-// validation set for the base and the tuned mode. Lands in an output folder:
+// validation set for the base and the tuned mode. The result is the best candidate, or the base
+// mode itself when no candidate beat it (then "the base mode was best" in the report and stdout).
+// Lands in an output folder:
 //
 //   DIR/spec.json            the spec as given (--resume reads it from here)
 //   DIR/evaluations.jsonl    the journal: one evaluation per line, appended as each finishes
@@ -39,8 +41,13 @@ struct TuneSummary {
   int evaluations = 0;         // done (replayed ones included) [-]
   int replayed = 0;            // taken from the journal on resume [-]
   bool interrupted = false;    // stopped by `stop` before the budget was spent
-  bool feasible = false;       // the best candidate satisfies every constraint
+  bool feasible = false;       // the result (`best`) satisfies every constraint
+  // The base mode ranked before every candidate (feasible first, then the penalised objective;
+  // a tie goes to the base): `best` is then the baseline with the base's own values of the
+  // searched keys, and the mode file is the base mode itself.
+  bool base_kept = false;
   Evaluation baseline, best;
+  Evaluation best_candidate;   // the optimiser's best (stage "" when no candidate ran)
   double wall_s = 0;           // this invocation [s]
   double evaluations_per_min = 0;  // of the evaluations run here (not replayed) [1/min]
 };

@@ -137,7 +137,18 @@ void writeTuneReport(const TuneReportInput& in, const std::string& dir) {
     << ", " << local << " local " << esc(s.optimiser.local.algorithm) << ", seed " << s.optimiser.seed << "), "
     << num(wall) << " s of evaluation wall time; best #" << in.best.index << (in.best.feasible ? "" : " (infeasible)")
     << ": objective " << num(in.baseline.objective) << " → " << num(in.best.objective) << ".</p>\n";
-  h << "<h2>Parameters</h2>\n<table><tr><th>key</th><th>min</th><th>max</th><th>scale</th><th>base</th><th>tuned</th></tr>\n";
+  if (in.base_kept) {
+    // Said plainly: the "tuned" mode file is the base mode, not a candidate.
+    h << "<p class=kept><strong>The base mode was best; no candidate beat it.</strong> The mode file is the base mode "
+      << esc(s.base.name) << " itself (evaluation #" << in.baseline.index << ", penalised objective "
+      << num(in.baseline.penalised) << ")";
+    if (in.best_candidate)
+      h << "; the best candidate, #" << in.best_candidate->index << ", scored " << num(in.best_candidate->penalised)
+        << (in.best_candidate->feasible ? "" : " (infeasible)");
+    h << ".</p>\n";
+  }
+  h << "<h2>Parameters</h2>\n<table><tr><th>key</th><th>min</th><th>max</th><th>scale</th><th>base</th><th>"
+    << (in.base_kept ? "tuned (= base)" : "tuned") << "</th></tr>\n";
   for (std::size_t i = 0; i < s.parameters.size(); ++i) {
     const TuneParameter& p = s.parameters[i];
     h << "<tr><td>" << esc(p.key) << "</td><td>" << num(p.lower) << "</td><td>" << num(p.upper) << "</td><td>"
@@ -146,7 +157,8 @@ void writeTuneReport(const TuneReportInput& in, const std::string& dir) {
   }
   h << "</table>\n";
   std::vector<std::string> term_extra;
-  table(h, "Objective terms (before = base mode, after = tuned)", in.baseline.terms, in.best.terms, {}, term_extra);
+  table(h, in.base_kept ? "Objective terms (before = after = base mode)" : "Objective terms (before = base mode, after = tuned)",
+        in.baseline.terms, in.best.terms, {}, term_extra);
   if (!s.constraints.empty()) {
     std::vector<std::string> extra;
     for (std::size_t c = 0; c < s.constraints.size(); ++c) {

@@ -20,6 +20,8 @@ struct TuneReportInput {
   const Evaluation* validation_after;
   std::string mode_file;
   bool plots = true;
+  bool base_kept = false;                // `best` is the base mode: no candidate beat it
+  const Evaluation* best_candidate = nullptr;  // the optimiser's best (nullptr: none ran)
 };
 
 // Writes DIR/report.html and DIR/plots/{convergence,sensitivity}.{png,svg}.

@@ -36,6 +36,20 @@ TEST(CliTune, TinyTuneWritesAModeFileRunAccepts) {
   EXPECT_EQ(run.code, 0) << run.output;
 }
 
+// The base mode beats every candidate (a pressure-drop box above the base's 4 per s: see
+// tests/game/tune/tune_test.cpp): exit 0, stdout says the base mode was kept.
+TEST(CliTune, ABaseModeNoCandidateBeatsIsKeptAndExitsZero) {
+  const auto dir = cli_test::tempDir("tune_base_best");
+  const auto spec = dir / "base-best.json";
+  std::ofstream(spec) << R"({"base_mode": "abs", "parameters": [{"key": "abs.pressure_drop_per_s", "min": 30, "max": 100}],
+    "objective": [{"manoeuvre": "brake", "mu": [1.0], "speed_kmh": 50, "metric": "distance_ratio"}],
+    "optimiser": {"local": {"algorithm": "LN_BOBYQA", "evaluations": 2}}})";
+  const cli_test::Outcome o = cli_test::esplab("tune -q --no-plots " + spec.string() + " --out " + (dir / "out").string());
+  EXPECT_EQ(o.code, 0) << o.output;
+  EXPECT_NE(o.output.find("the base mode was best; no candidate beat it"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("abs.pressure_drop_per_s = 4\n"), std::string::npos) << o.output;
+}
+
 TEST(CliTune, DamagedJournalOnResumeExitsTwoNamingFileAndLine) {
   const auto dir = cli_test::tempDir("tune_damaged");
   const auto spec = dir / "tiny.json";

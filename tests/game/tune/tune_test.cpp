@@ -51,8 +51,9 @@ fs::path tempDir(const std::string& name) {
   return p;
 }
 
-TuneSummary tune(const fs::path& dir, int jobs, bool resume = false) {
-  const TuneSpec spec = parseTuneSpec(kSpec, "tiny.json", registryCatalogue());
+TuneSummary tune(const fs::path& dir, int jobs, bool resume = false, const std::string& text = kSpec,
+                 const std::string& file = "tiny.json") {
+  const TuneSpec spec = parseTuneSpec(text, file, registryCatalogue());
   TuneSettings s;
   s.out_dir = dir.string();
   s.jobs = jobs;
@@ -60,7 +61,7 @@ TuneSummary tune(const fs::path& dir, int jobs, bool resume = false) {
   s.progress = false;
   s.plots = false;
   std::ostringstream err;
-  return runTune(spec, kSpec, s, err);
+  return runTune(spec, text, s, err);
 }
 
 std::vector<std::string> journalLines(const fs::path& dir) {
@@ -128,6 +129,109 @@ TEST(Tune, SameResultForAnyJobsAndFromAResumedJournal) {
   EXPECT_EQ(*metricValue(r, "distance_ratio"), a.best.terms[0].runs[1].value);
   EXPECT_TRUE(fs::exists(one / "tune.json"));
   EXPECT_TRUE(fs::exists(one / "report.html"));
+}
+
+// A spec whose base mode is already the best point the tune can see: its box for the ABS pressure
+// drop (30-100 per s) lies above the `abs` mode's own 4 per s, and dumping the pressure that fast
+// keeps the wheels off the brake for much of the stop (measured: 1.145 x v^2/2ug for the base,
+// 1.48-1.67 for the three candidates). The tune must keep the base mode, say so, and exit 0.
+const std::string kBaseBestSpec = R"({
+  "description": "test: the base mode is already the best point",
+  "base_mode": "abs",
+  "parameters": [
+    {"key": "abs.pressure_drop_per_s", "min": 30, "max": 100}
+  ],
+  "objective": [
+    {"manoeuvre": "brake", "mu": [0.4, 1.0], "speed_kmh": 50, "metric": "distance_ratio"}
+  ],
+  "validation": [
+    {"manoeuvre": "brake", "mu": [0.7], "speed_kmh": 50, "metric": "stopping_distance_m"}
+  ],
+  "optimiser": {
+    "local": {"algorithm": "LN_BOBYQA", "evaluations": 3},
+    "seed": 1
+  }
+})";
+
+std::string fileText(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TEST(Tune, KeepsTheBaseModeWhenNoCandidateBeatsIt) {
+  const fs::path one = tempDir("base_best_jobs1"), two = tempDir("base_best_jobs2"),
+                 resumed = tempDir("base_best_resumed");
+  const TuneSummary a = tune(one, 1, false, kBaseBestSpec, "base-best.json");
+  ASSERT_FALSE(a.interrupted);
+  ASSERT_TRUE(a.baseline.feasible);
+
+  // The result is the base mode: evaluation #0, the base's own value, feasible (exit 0).
+  const esp::ModeSettings base = esp::loadMode("abs");
+  EXPECT_TRUE(a.feasible);
+  EXPECT_EQ(a.best.index, 0);
+  EXPECT_EQ(a.best.stage, "baseline");
+  ASSERT_EQ(a.best.values.size(), 1u);
+  EXPECT_EQ(a.best.values[0], base.abs.pressure_drop_per_s);
+  EXPECT_EQ(a.best.objective, a.baseline.objective);
+  EXPECT_TRUE(a.base_kept);
+  EXPECT_EQ(a.best_candidate.stage, "local");
+  EXPECT_GT(a.best_candidate.penalised, a.baseline.penalised);
+  // 1 baseline + 3 local + 1 validation (the base mode's, which is also the result's).
+  EXPECT_EQ(a.evaluations, 5);
+
+  // The mode file written is the base mode: it loads into the base's settings (every key) and
+  // its run gives the baseline's own number.
+  ASSERT_FALSE(a.mode_file.empty());
+  const esp::ModeSettings written = esp::loadMode(a.mode_file);
+  nlohmann::json wj = esp::modeToJson(written), bj = esp::modeToJson(base);
+  wj.erase("description");
+  bj.erase("description");
+  EXPECT_EQ(wj, bj);
+  EXPECT_EQ(written.abs.pressure_drop_per_s, base.abs.pressure_drop_per_s);
+  game::RunSettings rs;
+  rs.manoeuvre = "brake";
+  rs.mode = a.mode_file;
+  rs.mu = 1.0;
+  rs.speed_kmh = 50;
+  rs.telemetry_hz = 0;
+  game::TrackLibrary library;
+  const game::RunResult r = game::runManoeuvre(rs, library);
+  ASSERT_TRUE(r.completed) << r.failure;
+  ASSERT_EQ(a.baseline.terms.size(), 1u);
+  EXPECT_EQ(*metricValue(r, "distance_ratio"), a.baseline.terms[0].runs[1].value);
+
+  // tune.json and the report say so.
+  const nlohmann::json t = nlohmann::json::parse(fileText(one / "tune.json"));
+  EXPECT_EQ(t["base_kept"], true);
+  EXPECT_EQ(t["best_index"], 0);
+  EXPECT_EQ(t["best_candidate_index"], a.best_candidate.index);
+  EXPECT_EQ(t["feasible"], true);
+  EXPECT_EQ(t["parameters"][0]["tuned"], base.abs.pressure_drop_per_s);
+  EXPECT_NE(fileText(one / "report.html").find("The base mode was best; no candidate beat it"), std::string::npos);
+
+  // The same for --jobs 2 and from a resumed journal (cut after the baseline and one candidate).
+  const TuneSummary b = tune(two, 2, false, kBaseBestSpec, "base-best.json");
+  EXPECT_TRUE(b.base_kept);
+  EXPECT_EQ(fileText(a.mode_file), fileText(b.mode_file));
+  const auto la = journalLines(one), lb = journalLines(two);
+  ASSERT_EQ(la.size(), lb.size());
+  for (std::size_t i = 0; i < la.size(); ++i) EXPECT_EQ(withoutTimes(la[i]), withoutTimes(lb[i])) << "evaluation " << i;
+  fs::create_directories(resumed);
+  fs::copy_file(one / "spec.json", resumed / "spec.json");
+  fs::copy_file(one / "tune.json", resumed / "tune.json");
+  {
+    std::ofstream j(resumed / "evaluations.jsonl");
+    for (std::size_t i = 0; i < 2; ++i) j << la[i] << "\n";
+  }
+  const TuneSummary c = tune(resumed, 1, true, kBaseBestSpec, "base-best.json");
+  EXPECT_EQ(c.replayed, 2);
+  EXPECT_TRUE(c.base_kept);
+  EXPECT_EQ(fileText(a.mode_file), fileText(c.mode_file));
+  const auto lc = journalLines(resumed);
+  ASSERT_EQ(lc.size(), la.size());
+  for (std::size_t i = 0; i < la.size(); ++i) EXPECT_EQ(withoutTimes(la[i]), withoutTimes(lc[i])) << "evaluation " << i;
 }
 
 TEST(Tune, AStopBeforeTheFirstEvaluationLeavesAResumableFolder) {
