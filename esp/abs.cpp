@@ -15,16 +15,14 @@ void blendLowMu(AbsSettings& s, double mu) {
   const double w = std::clamp((l.blend_to_mu - mu) / (l.blend_to_mu - l.full_below_mu), 0.0, 1.0);
   if (!(w > 0)) return;
   // At full weight the low value itself (high + 1·(low − high) can miss it by a bit).
-  auto mix = [w](double& high, double low) { high = w >= 1 ? low : high + w * (low - high); };
-  mix(s.slip_release, l.slip_release);
-  mix(s.slip_reapply, l.slip_reapply);
-  mix(s.wheel_decel_threshold_mps2, l.wheel_decel_threshold_mps2);
-  mix(s.pressure_drop_per_s, l.pressure_drop_per_s);
-  mix(s.pressure_fast_rise_per_s, l.pressure_fast_rise_per_s);
-  mix(s.pressure_slow_rise_per_s, l.pressure_slow_rise_per_s);
-  mix(s.fast_rise_fraction, l.fast_rise_fraction);
-  mix(s.hold_time_s, l.hold_time_s);
-  mix(s.dive_release_share, l.dive_release_share);
+  // Every key of the law (kAbsLawKeys, the list the mode file is read with), none left out.
+  AbsLaw& high = s;
+  const AbsLaw& low = l;
+  for (const AbsLawKey& k : kAbsLawKeys) {
+    double& h = high.*k.field;
+    const double v = low.*k.field;
+    h = w >= 1 ? v : h + w * (v - h);
+  }
 }
 
 }  // namespace

@@ -11,7 +11,6 @@ namespace esp {
 namespace {
 
 constexpr double kDegPerRad = 180.0 / std::numbers::pi;
-constexpr double kPctPerUnit = 100.0;
 
 // One description of every field serves both directions (load and save), so the file format
 // and the `--json` output cannot drift apart. `scale` converts SI to the unit in the key;
@@ -56,19 +55,11 @@ class ModeWriter {
   esplab::Json& out_;
 };
 
-// The ABS keys road-surface recognition switches, for AbsSettings and AbsLowMuSettings alike
-// (same member names, same keys and ranges in both places of the file).
-template <class V, class Law>
-void visitAbsLaw(V& g, Law& a) {
-  g.number("slip_release_pct", a.slip_release, kPctPerUnit, 2, 60);
-  g.number("slip_reapply_pct", a.slip_reapply, kPctPerUnit, 0, 60);
-  g.number("wheel_decel_threshold_mps2", a.wheel_decel_threshold_mps2, 1, 5, 200);
-  g.number("pressure_drop_per_s", a.pressure_drop_per_s, 1, 0.5, 100);
-  g.number("pressure_fast_rise_per_s", a.pressure_fast_rise_per_s, 1, 0.1, 100);
-  g.number("pressure_slow_rise_per_s", a.pressure_slow_rise_per_s, 1, 0.05, 100);
-  g.number("fast_rise_fraction_ratio", a.fast_rise_fraction, 1, 0, 1);
-  g.number("hold_time_s", a.hold_time_s, 1, 0, 1);
-  g.number("dive_release_share_ratio", a.dive_release_share, 1, 0, 1);
+// The ABS law's keys (kAbsLawKeys), for the high-μ law and the low-μ one alike: one walk of the
+// one list, so loader, writer and key lister cannot disagree on a key, its unit or its range.
+template <class V>
+void visitAbsLaw(V& g, AbsLaw& law) {
+  for (const AbsLawKey& k : kAbsLawKeys) g.number(k.key, law.*k.field, k.scale, k.min, k.max);
 }
 
 template <class V>
@@ -218,10 +209,9 @@ ModeSettings parseMode(std::string_view text, const std::string& path, const std
   visitFields(m, loader);
   reader.rejectUnknownKeys();
   // Cross-field rules: a single key in range can still make an unusable mode.
-  if (m.abs.slip_reapply >= m.abs.slip_release)
-    throw esplab::LoadError(path, "abs.slip_reapply_pct", "must be below abs.slip_release_pct");
-  if (m.abs.low_mu.slip_reapply >= m.abs.low_mu.slip_release)
-    throw esplab::LoadError(path, "abs.low_mu.slip_reapply_pct", "must be below abs.low_mu.slip_release_pct");
+  for (const auto& [prefix, law] : {std::pair<std::string, const AbsLaw*>{"abs.", &m.abs}, {"abs.low_mu.", &m.abs.low_mu}})
+    if (law->slip_reapply >= law->slip_release)
+      throw esplab::LoadError(path, prefix + "slip_reapply_pct", "must be below " + prefix + "slip_release_pct");
   if (m.abs.low_mu.full_below_mu >= m.abs.low_mu.blend_to_mu)
     throw esplab::LoadError(path, "abs.low_mu.full_below_mu_ratio", "must be below abs.low_mu.blend_to_mu_ratio");
   if (m.estimator.min_mu > m.estimator.nominal_mu)

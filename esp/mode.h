@@ -4,6 +4,7 @@
 // and ABS+TCS comparison set). Fields are SI inside; the JSON keys carry the unit they are written
 // in (`beta_limit_deg`, `slip_target_pct`), the loader converts. The in-class defaults are the
 // `normal` mode, so `ModeSettings{}` is a sensible controller.
+#include <array>
 #include <numbers>
 #include <string>
 #include <string_view>
@@ -31,45 +32,81 @@ struct EstimatorSettings {
   double accel_pitch_ratio = 0.035;
 };
 
-// Road-surface recognition: the part of the ABS law a production unit switches once its friction
-// estimate says snow or ice (thresholds and pulse pattern). The same keys and units as in
-// AbsSettings, under "abs.low_mu" in a mode file; the phase law blends the two calibrations
-// linearly between blend_to_mu (all high-μ values) and full_below_mu (all of these).
-struct AbsLowMuSettings {
-  bool enabled = true;              // off: one calibration on every surface
-  double full_below_mu = 0.5;       // friction estimate at and below which these apply fully [-], 0.05..1.5
-  double blend_to_mu = 0.6;         // ... and at and above which the high-μ values do [-], > full_below_mu
-  // The built-in modes' calibration (data/modes/*.json): the μ 0.4 optimum of esplab tune (README
-  // "ABS law"); units and meanings as in AbsSettings.
-  double slip_release = 0.222161;
-  double slip_reapply = 0.135565;
-  double wheel_decel_threshold_mps2 = 8.27834;
-  double pressure_drop_per_s = 7.77616;
-  double pressure_fast_rise_per_s = 29.9301;
-  double pressure_slow_rise_per_s = 5.06982;
-  double fast_rise_fraction = 0.553945;
-  double hold_time_s = 0.1185;
-  double dive_release_share = 0.312383;
-};
+inline constexpr double kPctPerUnit = 100.0;  // a "_pct" key's value per unit of its SI field
 
-struct AbsSettings {
-  bool enabled = true;                     // ABS on this mode
+// The ABS threshold law: the thresholds, pulse rates and hold that road-surface recognition
+// switches. One struct for both calibrations: AbsSettings is the high-μ law (these defaults, the
+// `normal` mode's), AbsSettings::low_mu the low-μ one; kAbsLawKeys below is their one key list.
+struct AbsLaw {
   double slip_release = 0.14;              // braking slip that starts a pressure decrease, on dry (scaled by mu_est^0.4) [-]
   double slip_reapply = 0.12;              // slip below which pressure is re-applied, on dry (scaled as slip_release) [-]
   double wheel_decel_threshold_mps2 = 16;  // rim deceleration that stops the rise [m/s^2]
-  double wheel_accel_threshold_mps2 = 0.5; // rim re-acceleration that ends the decrease [m/s^2], 0..200
   // Pressure rates are shares of the last lock-up pressure per second, so a cycle scales with mu.
-  double pressure_drop_per_s = 4;        // decrease phase [1/s]
-  double pressure_fast_rise_per_s = 6;   // increase up to fast_rise_fraction of lock-up [1/s]
-  double pressure_slow_rise_per_s = 1.5; // slow re-apply above it [1/s]
-  double fast_rise_fraction = 0.95;      // fast re-apply up to this share of the learnt lock-up pressure [-], 0..1
-  double hold_time_s = 0.03;             // hold phase before probing with a slow rise [s]
+  double pressure_drop_per_s = 4;          // decrease phase [1/s]
+  double pressure_fast_rise_per_s = 6;     // increase up to fast_rise_fraction of lock-up [1/s]
+  double pressure_slow_rise_per_s = 1.5;   // slow re-apply above it [1/s]
+  double fast_rise_fraction = 0.95;        // fast re-apply up to this share of the learnt lock-up pressure [-], 0..1
+  double hold_time_s = 0.03;               // hold phase before probing with a slow rise [s]
+  double dive_release_share = 0.9;         // a rim deceleration past -a releases only above this share
+                                           // of the release slip; below it the rise pauses [-], 0..1
+};
+
+// One key of the ABS law in a mode file: the same key, unit and range under "abs" and under
+// "abs.low_mu". `scale` converts the SI field to the key's unit; min/max are in the key's unit.
+struct AbsLawKey {
+  const char* key;          // "slip_release_pct", …
+  double AbsLaw::*field;    // the member it sets
+  double scale;             // key value per SI unit [key unit / SI unit]
+  double min, max;          // accepted range [key's unit]
+};
+// The law's keys in file order: the one list the mode loader and writer, modeKeys() (the tune's
+// key paths and ranges) and the low-μ blend (esp/abs.cpp) walk. A new law key is a member of
+// AbsLaw and one line here.
+inline constexpr auto kAbsLawKeys = std::to_array<AbsLawKey>({
+    {"slip_release_pct", &AbsLaw::slip_release, kPctPerUnit, 2, 60},
+    {"slip_reapply_pct", &AbsLaw::slip_reapply, kPctPerUnit, 0, 60},
+    {"wheel_decel_threshold_mps2", &AbsLaw::wheel_decel_threshold_mps2, 1, 5, 200},
+    {"pressure_drop_per_s", &AbsLaw::pressure_drop_per_s, 1, 0.5, 100},
+    {"pressure_fast_rise_per_s", &AbsLaw::pressure_fast_rise_per_s, 1, 0.1, 100},
+    {"pressure_slow_rise_per_s", &AbsLaw::pressure_slow_rise_per_s, 1, 0.05, 100},
+    {"fast_rise_fraction_ratio", &AbsLaw::fast_rise_fraction, 1, 0, 1},
+    {"hold_time_s", &AbsLaw::hold_time_s, 1, 0, 1},
+    {"dive_release_share_ratio", &AbsLaw::dive_release_share, 1, 0, 1},
+});
+
+// The built-in modes' low-μ calibration (data/modes/*.json): the μ 0.4 optimum of esplab tune
+// (README "ABS law"). A law key not named here has the high-μ default.
+inline constexpr AbsLaw kLowMuAbsLaw{
+    .slip_release = 0.222161,
+    .slip_reapply = 0.135565,
+    .wheel_decel_threshold_mps2 = 8.27834,
+    .pressure_drop_per_s = 7.77616,
+    .pressure_fast_rise_per_s = 29.9301,
+    .pressure_slow_rise_per_s = 5.06982,
+    .fast_rise_fraction = 0.553945,
+    .hold_time_s = 0.1185,
+    .dive_release_share = 0.312383,
+};
+
+// Road-surface recognition: the ABS law a production unit switches to once its friction
+// estimate says snow or ice, under "abs.low_mu" in a mode file (the same keys and units as the
+// high-μ law under "abs"); the phase law blends the two calibrations linearly between
+// blend_to_mu (all high-μ values) and full_below_mu (all of these).
+struct AbsLowMuSettings : AbsLaw {
+  AbsLowMuSettings() : AbsLaw(kLowMuAbsLaw) {}
+  bool enabled = true;              // off: one calibration on every surface
+  double full_below_mu = 0.5;       // friction estimate at and below which these apply fully [-], 0.05..1.5
+  double blend_to_mu = 0.6;         // ... and at and above which the high-μ values do [-], > full_below_mu
+};
+
+// The ABS: the high-μ law (the AbsLaw base) and the rest of its calibration.
+struct AbsSettings : AbsLaw {
+  bool enabled = true;                     // ABS on this mode
+  double wheel_accel_threshold_mps2 = 0.5; // rim re-acceleration that ends the decrease [m/s^2], 0..200
   double hydraulic_lag_s = 0.04;         // pressure model: command to wheel pressure lag (the car's brake_lag_s) [s], 0..0.5
   double min_speed_mps = 1.5;            // below this the wheels may lock (standstill) [m/s]
   double exit_time_s = 0.3;              // full request without slip this long ends control [s]
   double max_decrease_time_s = 0.15;     // after this a wheel that no longer dives is re-applied [s]
-  double dive_release_share = 0.9;       // a rim deceleration past -a releases only above this share
-                                         // of the release slip; below it the rise pauses [-], 0..1
   bool rear_select_low = true;           // rear axle takes the lower of its two pressures
   bool yaw_moment_buildup_delay = true;  // split mu: limit the high-mu front wheel's rise
   double yaw_buildup_offset = 0.1;       // its initial margin above the low-mu wheel [-], 0..1

@@ -12,9 +12,12 @@
 namespace {
 
 using esp::Abs;
+using esp::AbsLaw;
+using esp::AbsLawKey;
 using esp::AbsPhase;
 using esp::AbsSettings;
 using esp::VehicleEstimate;
+using esp::kAbsLawKeys;
 using esp_test::kG;
 using esp_test::WheelPlant;
 
@@ -191,27 +194,22 @@ TEST(Abs, RoadSurfaceRecognitionSwitchesToTheLowMuCalibrationBelowItsBand) {
   switching.low_mu.enabled = true;
   switching.low_mu.full_below_mu = 0.5;
   switching.low_mu.blend_to_mu = 0.6;
-  switching.low_mu.slip_release = 0.22;
-  switching.low_mu.slip_reapply = 0.13;
-  switching.low_mu.wheel_decel_threshold_mps2 = 8;
-  switching.low_mu.pressure_drop_per_s = 8;
-  switching.low_mu.pressure_fast_rise_per_s = 30;
-  switching.low_mu.pressure_slow_rise_per_s = 5;
-  switching.low_mu.fast_rise_fraction = 0.55;
-  switching.low_mu.hold_time_s = 0.12;
-  switching.low_mu.dive_release_share = 0.3;
+  // One AbsLaw for the low-μ calibration and for a mode that runs it everywhere: a law key added
+  // to AbsLaw is in both without a line here.
+  const AbsLaw low_law{.slip_release = 0.22,
+                       .slip_reapply = 0.13,
+                       .wheel_decel_threshold_mps2 = 8,
+                       .pressure_drop_per_s = 8,
+                       .pressure_fast_rise_per_s = 30,
+                       .pressure_slow_rise_per_s = 5,
+                       .fast_rise_fraction = 0.55,
+                       .hold_time_s = 0.12,
+                       .dive_release_share = 0.3};
+  static_cast<AbsLaw&>(switching.low_mu) = low_law;
   AbsSettings high = switching;
   high.low_mu.enabled = false;
   AbsSettings low = high;
-  low.slip_release = 0.22;
-  low.slip_reapply = 0.13;
-  low.wheel_decel_threshold_mps2 = 8;
-  low.pressure_drop_per_s = 8;
-  low.pressure_fast_rise_per_s = 30;
-  low.pressure_slow_rise_per_s = 5;
-  low.fast_rise_fraction = 0.55;
-  low.hold_time_s = 0.12;
-  low.dive_release_share = 0.3;
+  static_cast<AbsLaw&>(low) = low_law;
   // The same wheel signals into each (a random walk through every phase), at one friction estimate.
   auto differs = [](const AbsSettings& a_settings, const AbsSettings& b_settings, double mu) {
     Abs a(a_settings), b(b_settings);
@@ -238,6 +236,18 @@ TEST(Abs, RoadSurfaceRecognitionSwitchesToTheLowMuCalibrationBelowItsBand) {
   EXPECT_GT(differs(switching, high, 0.55), 0);
   EXPECT_GT(differs(switching, low, 0.55), 0);
   EXPECT_GT(differs(high, low, 0.3), 0);  // the two calibrations do act differently
+  // Each law key on its own is switched too (the blend walks kAbsLawKeys, the mode file's list).
+  for (const AbsLawKey& k : kAbsLawKeys) {
+    SCOPED_TRACE(k.key);
+    AbsSettings one = high;
+    one.low_mu.enabled = true;
+    static_cast<AbsLaw&>(one.low_mu) = static_cast<const AbsLaw&>(high);
+    one.low_mu.*k.field = low_law.*k.field;
+    AbsSettings as_if = high;
+    as_if.*k.field = low_law.*k.field;
+    EXPECT_EQ(differs(one, as_if, 0.3), 0);
+    EXPECT_EQ(differs(one, high, 1.0), 0);
+  }
 }
 
 TEST(Abs, RearSelectLowGivesBothRearWheelsTheLowerPressure) {

@@ -195,6 +195,34 @@ TEST(Mode, TcsSlipTargetCanBeOverriddenForTheCompareJob) {
 
 
 
+// The ABS law (esp::AbsLaw) is one list of keys, read alike under "abs" (the high-μ law) and
+// "abs.low_mu": each key is a mode key in both places with the list's range, and a value set
+// there lands in that law's member, in the list's unit.
+TEST(ModeKeys, TheAbsLawKeysAreTheSameUnderAbsAndAbsLowMu) {
+  const ModeSettings base = esp::loadMode("abs");
+  for (const esp::AbsLawKey& k : esp::kAbsLawKeys) {
+    for (const std::string prefix : {"abs.", "abs.low_mu."}) {
+      const std::string path = prefix + k.key;
+      SCOPED_TRACE(path);
+      const esp::ModeKey* key = esp::findModeKey(path);
+      ASSERT_NE(key, nullptr);
+      EXPECT_TRUE(key->is_number);
+      EXPECT_EQ(key->min, k.min);
+      EXPECT_EQ(key->max, k.max);
+      // A value inside the range that keeps re-apply below release (both slips: 20 % and 10 %).
+      const double v = k.field == &esp::AbsLaw::slip_release ? 20 : k.field == &esp::AbsLaw::slip_reapply ? 10
+                                                                   : k.min + 0.37 * (std::min(k.max, 50.0) - k.min);
+      const ModeSettings m = esp::withModeValues(base, {{path, v}}, "t.json");
+      const esp::AbsLaw& set = prefix == "abs." ? static_cast<const esp::AbsLaw&>(m.abs) : m.abs.low_mu;
+      const esp::AbsLaw& other = prefix == "abs." ? static_cast<const esp::AbsLaw&>(m.abs.low_mu) : m.abs;
+      const esp::AbsLaw& other_base = prefix == "abs." ? static_cast<const esp::AbsLaw&>(base.abs.low_mu) : base.abs;
+      EXPECT_DOUBLE_EQ(set.*k.field * k.scale, v);
+      EXPECT_EQ(other.*k.field, other_base.*k.field);  // the other law untouched
+      EXPECT_DOUBLE_EQ(esp::modeValue(m, path), v);
+    }
+  }
+}
+
 // modeKeys is the tune spec's list of key paths: it must name every key a saved mode holds.
 TEST(ModeKeys, ListEveryKeyOfASavedModeWithItsRange) {
   const esplab::Json saved = esp::modeToJson(ModeSettings{});
