@@ -41,10 +41,14 @@ constexpr double kConeLookahead_m = 10.0;
 // 72.75; ISO 3888-1 dry race 118.75, μ 0.4 race-low 83.5 km/h); 1200 °/s gave 76.25. Other
 // planning changes tried on the dry course did worse: feed-forward preview 0.09 / 0.13 / 0.15 s
 // (74.25 / 55.5 / 45.25: the ladder met an early failure), look-ahead 9 / 11 m (74.75 / 75.5),
-// lane margin 0.05 / 0.15 m (49.0 / 72.75), reaction delay 0.02 s (74.0). The slalom keeps the
-// circuit's 800 °/s (not re-measured with more).
+// lane margin 0.05 / 0.15 m (49.0 / 72.75), reaction delay 0.02 s (74.0).
+// The slalom is the opposite: a steady weave is driven smoothly, and a slower hand passes faster
+// (dry limit in race / off: 1200 °/s 50.25, 1000 °/s 52.0, 800 °/s 55.0 / 55.25, 700 °/s 56.0,
+// 600 °/s 56.5 / 56.75, 500 °/s 56.75 km/h; μ 0.4 race-low and off-low 37.0 at 800 and 600 °/s).
+// Look-ahead 12 m or feed-forward preview 0.10 s gave the same 56.5 at 800 °/s; 8 m and 0.14 s
+// fell to 33.25 and 40.75.
 constexpr double kLaneSteerRate_degps = 1000;
-constexpr double kSlalomSteerRate_degps = 800;
+constexpr double kSlalomSteerRate_degps = 600;
 // Body slip beyond which a failing run's violation grows (a slide on its way to a spin) [rad]:
 // the spin rule itself (80°) is a step, this gives the search a slope towards staying straight.
 constexpr double kSlideOnset_rad = 0.35;
