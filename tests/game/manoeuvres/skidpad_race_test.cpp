@@ -107,33 +107,42 @@ TEST(Race, RealCircuitsWithinTheIssueBoundsOfTheQssLap) {
 }
 
 // Issue 13's pushing driver (aggressiveness 1.15: he asks 15 % more than the measured envelope and
-// commits to it, LimitDriverSettings::push_commit_per_excess) on the race track, with the grip 2 %
-// below and above the driver's expectation of 1.0 (--mu): without ESP his slides grow to 16-19 deg
-// of body slip and cost time; race mode's yaw control holds them near 7 deg (within its 25 deg
-// limit) and its lap is the faster one, without a spin. Measured (`esplab run -m race --mode M
-// --aggressiveness 1.15 --mu MU --json -`): μ 0.98 race 83.64 s (7.1°), off 84.07 s (18.6°);
-// μ 1.02 race 82.77 s (6.7°), off 82.91 s (16.8°). The 5° gap below keeps a margin for small
-// physics changes.
+// commits to it, LimitDriverSettings::push_commit_per_excess, and catches a slide only after
+// slide_reaction_delay_s = 0.2 s) on the race track, with the grip 2 % below, at and above the
+// driver's expectation of 1.0 (--mu): without ESP his slides grow to 18-19 deg of body slip or
+// spin him (abs-tcs at μ 0.98, off at μ 1.00); race mode's yaw control, which acts within its 5 ms
+// cycle, holds them near 8 deg (within its 25 deg limit) and its lap is the fastest of the three
+// modes at every grip, without a spin. Measured (`esplab run -m race --mode M --aggressiveness
+// 1.15 --mu MU --json -`), race / abs-tcs / off: μ 0.98 83.82 (8.1°) / 102.49 (spun) / 84.10 s
+// (18.9°); μ 1.00 83.41 (8.2°) / 83.70 (18.0°) / 92.37 s (spun); μ 1.02 82.98 (8.4°) / 83.16
+// (17.9°) / 83.20 s (18.0°). The smallest margin is 0.18 s (μ 1.02, abs-tcs); the test asks for
+// 0.15 s. It is a fragile one: with a slide delay of 0.18 s race mode was 0.05 s slower than
+// abs-tcs at μ 1.02 (README), and at 1.08-1.12 the modes stay within 0.2 s with race the slower.
 TEST(Race, PushingDriverIsCaughtByRaceModeAcrossTwoPerCentOfGrip) {
   game::RunSettings s;
   s.manoeuvre = "race";
   s.telemetry_hz = 0;
   s.aggressiveness = 1.15;
+  constexpr double kMargin_s = 0.15;
   auto beta_deg = [](const game::RunResult& r) {
     return std::max(std::abs(r.metrics.body_slip_max_deg), std::abs(r.metrics.body_slip_min_deg));
   };
-  for (const double mu : {0.98, 1.02}) {
+  for (const double mu : {0.98, 1.00, 1.02}) {
     s.mu = mu;
     s.mode = "race";
     const game::RunResult race = game::runManoeuvre(s, library());
-    s.mode = "off";
-    const game::RunResult off = game::runManoeuvre(s, library());
     ASSERT_TRUE(race.completed) << mu << ": " << race.failure;
-    ASSERT_TRUE(off.completed) << mu << ": " << off.failure;
     EXPECT_FALSE(race.spun) << mu;
+    EXPECT_FALSE(race.results.value("cut", true)) << mu;
     EXPECT_LE(beta_deg(race), 25.0) << mu;
-    EXPECT_LT(beta_deg(race) + 5.0, beta_deg(off)) << mu;
-    EXPECT_LT(race.results["lap_time_s"].get<double>(), off.results["lap_time_s"].get<double>()) << mu;
+    const double race_lap = race.results["lap_time_s"].get<double>();
+    for (const char* other : {"abs-tcs", "off"}) {
+      s.mode = other;
+      const game::RunResult r = game::runManoeuvre(s, library());
+      ASSERT_TRUE(r.completed) << mu << " " << other << ": " << r.failure;
+      EXPECT_LT(beta_deg(race) + 5.0, beta_deg(r)) << mu << " " << other;
+      EXPECT_LT(race_lap + kMargin_s, r.results["lap_time_s"].get<double>()) << mu << " " << other;
+    }
   }
 }
 
