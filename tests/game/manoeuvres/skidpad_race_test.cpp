@@ -117,7 +117,7 @@ TEST(Race, RealCircuitsWithinTheIssueBoundsOfTheQssLap) {
 // (18.9°); μ 1.00 83.41 (8.2°) / 83.70 (18.0°) / 92.37 s (spun); μ 1.02 82.98 (8.4°) / 83.16
 // (17.9°) / 83.20 s (18.0°). The smallest margin is 0.18 s (μ 1.02, abs-tcs); the test asks for
 // 0.15 s. It is a fragile one: with a slide delay of 0.18 s race mode was 0.05 s slower than
-// abs-tcs at μ 1.02 (README), and at 1.08-1.12 the modes stay within 0.2 s with race the slower.
+// abs-tcs at μ 1.02 (README); at 1.08-1.12 race is 0.07-0.17 s slower than abs-tcs (not pinned).
 TEST(Race, PushingDriverIsCaughtByRaceModeAcrossTwoPerCentOfGrip) {
   game::RunSettings s;
   s.manoeuvre = "race";
