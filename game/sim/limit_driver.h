@@ -107,11 +107,12 @@ struct LimitDriverSettings {
   // The pushing driver's slide reaction (aggressiveness > 1): between the tail stepping out and
   // his acting on it, on the counter-steer against excess body slip and yaw-rate excess and on
   // the throttle lift, not on the line tracking (which previews the road: reaction_delay_s). A
-  // slide he provokes by over-asking is a stimulus he reacts to, not one he anticipates: a
-  // person's steering reaction to an abrupt, unexpected yaw disturbance takes a few tenths of a
-  // second even with motion cues (moving-base simulator study of steering reaction time to
-  // abrupt-onset crosswinds, Human Factors 25(1), 103-116, 1983, doi:10.1177/001872088302500110;
-  // 0.2 is the low end of the 0.2-0.3 s usually quoted for a prepared driver). The thesis's driver
+  // slide he provokes by over-asking is a stimulus he reacts to, not one he anticipates. 0.2 s is
+  // the low end of the 0.2-0.3 s usually quoted for a prepared driver's reaction to an unexpected
+  // slide; steering reaction time to abrupt yaw disturbances was measured in a moving-base
+  // simulator (abrupt-onset crosswinds, Human Factors 25(1), 103-116, 1983,
+  // doi:10.1177/001872088302500110: motion cues shorten it; only its abstract was read, so the
+  // number here is not taken from it). The thesis's driver
   // without ESP "demands faster reactions ... when grip is suddenly lost" (2.6.6): the ESP acts
   // within its own 5 ms cycle. With 0.18 race mode lost its lap-time margin at 1.15 on mu 1.02,
   // with 0.22 the delayed catch over-corrects and spins at 1.08 in every mode (README). The
