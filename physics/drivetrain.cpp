@@ -93,8 +93,14 @@ void Drivetrain::updateShift(double h, double carrier_radps) {
   if (rpm_wheels > dt_.upshift_rpm && state_.gear < maxGear()) {
     requestGear(state_.gear + 1);
   } else if (rpm_wheels < dt_.downshift_rpm && state_.gear > 1) {
-    const double rpm_lower = rpm_wheels * overallRatio(state_.gear - 1) / overallRatio(state_.gear);
-    if (rpm_lower < dt_.upshift_rpm - 1200 && throttle_ > 0.05) requestGear(state_.gear - 1);
+    // Straight to the lowest gear that keeps 1200 rpm below the upshift point, as a driver
+    // goes 5th to 3rd out of a hairpin (one shift), not a gear at a time: 5-4-3 took the drive
+    // away for 0.7 s (two shifts and the settle between them) on every slow corner exit.
+    // Only with the throttle on: a downshift on the brakes added engine braking to the rear
+    // axle at the limit and made the race lap 0.2 s slower.
+    int g = state_.gear;
+    while (g > 1 && rpm_wheels * overallRatio(g - 1) / overallRatio(state_.gear) < dt_.upshift_rpm - 1200) --g;
+    if (g < state_.gear && throttle_ > 0.05) requestGear(g);
   }
 }
 
