@@ -188,6 +188,7 @@ World::World(const tracks::Track& track, const WorldSettings& settings)
     cone_compounds_.push_back(std::move(compound));
     cone_motion_.push_back(std::move(ms));
     cones_.push_back(std::move(body));
+    cone_down_.push_back(false);
   }
 }
 
@@ -199,6 +200,19 @@ World::~World() {
 void World::step() {
   dynamics_->stepSimulation(settings_.step_s, 1, settings_.step_s);
   ++tick_;
+  // A knocked-over cone is run over and squashed by the car (a soft 1 kg PVC cone). As a rigid
+  // 1 kg body under a 1420 kg car, Bullet's solver instead holds the car up on it (a mass ratio
+  // of 1:1400): past the lane change's limit on snow the body rose 0.2-0.45 m on fallen cones,
+  // lost 26 km/h in 0.1 s and rolled over. So a cone lying down stops meeting the chassis; it
+  // still meets the ground and the other cones (and it still counts as hit).
+  for (size_t i = 0; i < cones_.size(); ++i) {
+    btRigidBody& c = *cones_[i];
+    if (cone_down_[i] || !c.isActive()) continue;
+    if (c.getWorldTransform().getBasis().getColumn(2).z() > kConeDownAxisZ) continue;
+    cone_down_[i] = true;
+    c.getBroadphaseHandle()->m_collisionFilterMask = kGroupTerrain | kGroupCone;
+    dynamics_->refreshBroadphaseProxy(&c);  // the mask is read only when a pair is added
+  }
 }
 
 std::vector<bool> World::conesHitMask() const {

@@ -121,6 +121,9 @@ class World {
   std::vector<std::unique_ptr<btDefaultMotionState>> cone_motion_;
   std::vector<std::unique_ptr<btRigidBody>> cones_;
   std::vector<btVector3> cone_start_;
+  // Cones lying down (axis more than 60° from vertical): they no longer meet the chassis.
+  static constexpr double kConeDownAxisZ = 0.5;  // cos 60° [-]
+  std::vector<bool> cone_down_;
   std::unique_ptr<TerrainRaycaster> raycaster_;
 };
 

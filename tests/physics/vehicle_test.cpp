@@ -308,3 +308,43 @@ TEST(Vehicle, TheChassisTerrainPairExistsOnlyWhileTheBodyIsNearTheGround) {
   EXPECT_EQ(rig.vehicle.health().find("ground"), std::string::npos) << rig.vehicle.health();
   EXPECT_NE(rig.vehicle.health().find("rolled over"), std::string::npos) << rig.vehicle.health();
 }
+
+// A car drives straight over a cone lying on its side in its path (a 1 kg, 0.5 m cone, between
+// the wheels, under the body). A real PVC cone is squashed; a rigid 1 kg body under a 1420 kg
+// car made Bullet's solver hold the car up on it (the body rose 0.2-0.45 m on fallen cones in the
+// lane change past its limit on snow, and once rolled over). A fallen cone no longer meets the
+// chassis, so the body stays within 3 cm of its ride height (measured 1.4 cm, from the upright
+// cone's knock and the throttle; 7.6 cm when the fallen cone still met the chassis); an upright
+// cone in the way is still knocked and counts as hit.
+TEST(Vehicle, AFallenConeUnderTheCarDoesNotLiftIt) {
+  tracks::Track track = tracks::Track::flat(400, 1.0);
+  track.cones_.push_back(tracks::Cone{30, 0, 0.15, 0.5, ""});   // laid down below
+  track.cones_.push_back(tracks::Cone{70, 0.9, 0.15, 0.5, ""});  // upright, in the right front's path
+  Rig rig(std::move(track), tracks::StartPose{0, 0, 0, 0}, 60 / 3.6, 3);
+  auto& objects = rig.world.dynamics().getCollisionObjectArray();
+  btRigidBody* fallen = nullptr;
+  for (int i = 0; i < objects.size() && !fallen; ++i) {
+    btRigidBody* b = btRigidBody::upcast(objects[i]);
+    if (b && b != rig.vehicle.getRigidBody() && !b->isStaticObject() && b->getWorldTransform().getOrigin().x() < 50) fallen = b;
+  }
+  ASSERT_NE(fallen, nullptr);
+  btTransform lying;
+  lying.setBasis(btMatrix3x3(btQuaternion(btVector3(1, 0, 0), kPi / 2)));  // axis along -y, on its side
+  lying.setOrigin(btVector3(30, 0.25, 0.15));
+  fallen->setWorldTransform(lying);
+  fallen->activate(true);
+  rig.run(0.3, physics::VehicleControls{});  // settles; the car is still 25 m short of it
+  const double ride_z = rig.vehicle.getRigidBody()->getWorldTransform().getOrigin().z();
+  double highest = ride_z;
+  physics::VehicleControls cruise;
+  cruise.throttle = 0.15;
+  for (int k = 0; k < 5000; ++k) {
+    rig.vehicle.setControls(cruise);
+    rig.world.step();
+    highest = std::max(highest, rig.vehicle.getRigidBody()->getWorldTransform().getOrigin().z());
+  }
+  EXPECT_GT(rig.vehicle.getRigidBody()->getWorldTransform().getOrigin().x(), 80) << "the car drove past both cones";
+  EXPECT_LT(highest - ride_z, 0.03);
+  EXPECT_EQ(rig.world.conesHit(), 2);
+  EXPECT_TRUE(rig.vehicle.health().empty()) << rig.vehicle.health();
+}
