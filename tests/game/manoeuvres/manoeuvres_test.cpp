@@ -329,11 +329,11 @@ TEST(Manoeuvres, DrivingRoundTheSideLaneIsNotAPass) {
 // Issue 5: just past a cone course's limit, race mode passes with every cone standing where
 // the car without ESP touches one. The margin is small, as it must be (no ESP makes grip; its
 // braking slows and steadies the car a little). With the limit driver of issue 13 the ISO 3888-2
-// limits are (`esplab run -m lane-change --mu M --mode MODE --find-max-speed`): dry off 72.5
-// against race 75.75 km/h, μ 0.4 off-low 50.25 against race-low 51.0 km/h. The speeds below lie
+// limits are (`esplab run -m lane-change --mu M --mode MODE --find-max-speed`): dry off 72.75
+// against race 76.0 km/h, μ 0.4 off-low 50.25 against race-low 51.0 km/h. The speeds below lie
 // between off's and race's limits (dry: 74 km/h, off hits 2 cones; μ 0.4: race-low's limit, off-low
-// hits 4). The slalom's window closed with that driver (dry: off and abs-tcs 55.25, race 55.0 km/h),
-// so it is no longer tested here.
+// hits 4). The slalom's window closed with that driver (dry: off and abs-tcs 56.75, race 56.5 km/h
+// with its 600 °/s hand), so it is no longer tested here.
 TEST(Manoeuvres, JustPastTheLimitRaceModePassesWithAllConesWhereOffHitsOne) {
   game::RunSettings s;
   s.telemetry_hz = 0;
