@@ -257,23 +257,7 @@ input::DriverCommand LimitDriver::command(const DriverView& view) {
   const double rotation =
       std::clamp((std::abs(r) - 0.8 * std::abs(r_ref)) / (0.2 * std::abs(r_ref) + 0.05), 0.0, 1.0);
   const double beta_cs = tail_out && speed > 3 ? beta_excess * rotation : 0.0;
-  // The pushing driver's slide catch reaches the wheel after the slide channel's extra delay (it
-  // then goes through the common reaction delay with the rest of the steering), and his lift after
-  // the whole slide delay; the careful driver (a <= 1) catches on the common delay and lifts at
-  // once (slide_reaction_delay_s).
-  const bool surprised = s_.aggressiveness > 1;
-  const size_t extra_ticks =
-      surprised ? size_t(std::llround(std::max(0.0, s_.slide_reaction_delay_s - s_.reaction_delay_s) / h)) : 0;
-  const size_t lift_ticks = surprised ? size_t(std::llround(std::max(s_.slide_reaction_delay_s, 0.0) / h)) : 0;
-  auto delayed = [](std::deque<double>& q, double x, size_t ticks) {
-    q.push_back(x);
-    const double out = q.front();
-    if (q.size() > ticks) q.pop_front();
-    return out;
-  };
-  road += delayed(delayed_catch_, s_.countersteer_beta_ratio * beta_cs -
-                                      s_.countersteer_yaw_s * std::copysign(yaw_excess_mag, yaw_excess),
-                  extra_ticks);
+  road += s_.countersteer_beta_ratio * beta_cs - s_.countersteer_yaw_s * std::copysign(yaw_excess_mag, yaw_excess);
   double push = 0;  // steering asked beyond the front's limit [rad]
   // The front slip angle the command gives, α_f = δ − (β + a·r/v), kept within the limit: the
   // driver feels the wheel go light past the front tyres' peak.
@@ -325,11 +309,8 @@ input::DriverCommand LimitDriver::command(const DriverView& view) {
   const double beta_tail = tail_out && speed > 3 ? std::abs(beta_excess) : 0.0;
   const double rear_spin = std::max(v.wheels[2].slip_ratio, v.wheels[3].slip_ratio);
   const double flare = std::clamp((rear_spin - s_.lift_spin_start) / s_.lift_spin_range, 0.0, 1.0);
-  // The lift on a slide comes after the slide channel's whole delay (the pedal has no common
-  // delay); the lift on flaring revs does not wait for it.
-  const double felt = std::max(beta_tail / ((1 + commit) * s_.lift_beta_deg * kPi / 180),
-                               yaw_excess_mag / ((1 + commit) * s_.lift_yaw_radps));
-  const double slide = std::max(delayed(delayed_lift_, felt, lift_ticks), flare);
+  const double slide = std::max({beta_tail / ((1 + commit) * s_.lift_beta_deg * kPi / 180),
+                                 yaw_excess_mag / ((1 + commit) * s_.lift_yaw_radps), flare});
   const double hold = speed > 3 ? s_.maintenance_throttle * std::min(1.0, slide) : 0.0;
   if (throttle > hold) throttle = hold + (throttle - hold) * std::clamp(1.0 - slide, 0.0, 1.0);
   throttle_ = std::clamp(throttle, throttle_ - s_.throttle_fall_per_s * h, throttle_ + s_.throttle_rise_per_s * h);

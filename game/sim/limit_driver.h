@@ -104,21 +104,6 @@ struct LimitDriverSettings {
   double lift_spin_start = 0.15;          // driven-wheel slip at which the revs flare [-]
   double lift_spin_range = 0.10;          // further slip over which the throttle is eased [-]
   double maintenance_throttle = 0.2;      // throttle held through a slide [-]
-  // The pushing driver's slide reaction (aggressiveness > 1): between the tail stepping out and
-  // his acting on it, on the counter-steer against excess body slip and yaw-rate excess and on
-  // the throttle lift, not on the line tracking (which previews the road: reaction_delay_s). A
-  // slide he provokes by over-asking is a stimulus he reacts to, not one he anticipates. 0.2 s is
-  // the low end of the 0.2-0.3 s usually quoted for a prepared driver's reaction to an unexpected
-  // slide; steering reaction time to abrupt yaw disturbances was measured in a moving-base
-  // simulator (abrupt-onset crosswinds, Human Factors 25(1), 103-116, 1983,
-  // doi:10.1177/001872088302500110: motion cues shorten it; only its abstract was read, so the
-  // number here is not taken from it). The thesis's driver
-  // without ESP "demands faster reactions ... when grip is suddenly lost" (2.6.6): the ESP acts
-  // within its own 5 ms cycle. With 0.18 race mode lost its lap-time margin at 1.15 on mu 1.02,
-  // with 0.22 the delayed catch over-corrects and spins at 1.08 in every mode (README). The
-  // careful driver (a <= 1) catches on reaction_delay_s and lifts at once: 0.2 there lowered the
-  // dry ISO 3888-2 limit in race mode from 76.0 to 75.25 km/h. Total delay, >= reaction_delay_s [s].
-  double slide_reaction_delay_s = 0.2;
   // Pushing (aggressiveness > 1, the thesis's pushing driver): he asks more than the tyres give
   // and commits to it. The profile already brakes later, enters faster and opens the throttle
   // earlier (the envelope scaled by aggressiveness); beyond that he does not back off the way the
@@ -163,9 +148,6 @@ class LimitDriver : public Driver {
   int hint_ = -1;
   double steer_ = 0, throttle_ = 0, speed_integral_ = 0;
   std::deque<double> delayed_steer_;
-  // The slide channel's extra delay (slide_reaction_delay_s − reaction_delay_s): counter-steer
-  // [rad road wheel] and the lift's slide share [-].
-  std::deque<double> delayed_catch_, delayed_lift_;
   double path_length_ = 0;
 };
 

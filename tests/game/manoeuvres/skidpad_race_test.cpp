@@ -108,17 +108,14 @@ TEST(Race, RealCircuitsWithinTheIssueBoundsOfTheQssLap) {
 }
 
 // Issue 13's pushing driver (aggressiveness 1.15: he asks 15 % more than the measured envelope and
-// commits to it, LimitDriverSettings::push_commit_per_excess, and catches a slide only after
-// slide_reaction_delay_s = 0.2 s) on the race track, with the grip 2 % below, at and above the
-// driver's expectation of 1.0 (--mu): without ESP his slides grow to 14-18 deg of body slip or
-// spin him (abs-tcs and off both at μ 0.98); race mode's yaw control, which acts within its 5 ms
-// cycle, holds them near 8 deg (within its 25 deg limit), without a spin. Measured (`esplab run -m
-// race --mode M --aggressiveness 1.15 --mu MU --json -`), race / abs-tcs / off: μ 0.98 84.09
-// (8.0°) / spun / spun; μ 1.00 83.66 (8.2°) / 83.39 (13.9°) / 83.80 s (17.5°); μ 1.02 83.28
-// (8.4°) / 83.21 (16.4°) / 83.38 s (17.6°). What this does not pin is the issue's lap-time margin:
-// race is faster than off where off finishes, but 0.07-0.27 s slower than abs-tcs, and the order
-// flips with small changes of the driver (a slide delay of 0.18 or 0.22 s, the automatic's
-// downshift policy: README).
+// commits to it, LimitDriverSettings::push_commit_per_excess) on the race track, with the grip 2 %
+// below, at and above the driver's expectation of 1.0 (--mu): without ESP his slides grow to
+// 15-16 deg of body slip; race mode's yaw control holds them near 7 deg (within its 25 deg
+// limit), without a spin. Measured (`esplab run -m race --mode M --aggressiveness 1.15 --mu MU
+// --json -`), race / abs-tcs / off: μ 0.98 83.89 (6.8°) / 83.90 (16.1°) / 83.82 s (16.1°); μ 1.00
+// 83.48 (7.0°) / 83.38 (14.7°) / 83.33 s (14.6°); μ 1.02 83.05 (6.6°) / 82.93 (14.8°) / 82.94 s
+// (15.0°). What this does not pin is the issue's lap-time margin, which is not there: race is
+// 0.01-0.15 s slower than the faster of the other two (README).
 TEST(Race, PushingDriverIsCaughtByRaceModeAcrossTwoPerCentOfGrip) {
   game::RunSettings s;
   s.manoeuvre = "race";

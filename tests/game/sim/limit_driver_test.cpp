@@ -6,7 +6,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <tuple>
 
 #include "game/sim/angles.h"
 #include "physics/tire.h"
@@ -182,35 +181,6 @@ TEST(LimitDriver, PedalsFollowTheProfilesAcceleration) {
   EXPECT_EQ(cmd.throttle, 0.0);
   const double resist = m.rolling_mps2 + m.drag_n_per_mps2 * v * v / m.mass_kg;
   EXPECT_NEAR(cmd.brake, (8.0 - resist) / m.brake_decel_full_mps2, 0.02);
-}
-
-// The slide channel's delay (LimitDriverSettings::slide_reaction_delay_s): on a straight, on the
-// line, the car starts rotating at 0.6 rad/s (a yaw-rate excess, the road asks for none) after
-// half a second of driving straight. The careful driver (a = 1) counter-steers after the common
-// reaction delay (30 ticks of 1 ms) and lifts at once; the pushing driver (a = 1.15) does both
-// only after the slide delay, 200 ticks.
-TEST(LimitDriver, ThePushingDriverCatchesASlideAfterHisSlideReactionDelay) {
-  const physics::CarSettings c = car997();
-  const SingleTrackModel m = SingleTrackModel::fromCar(c, 1.0);
-  for (const auto& [aggressiveness, steer_ticks, lift_ticks] : {std::tuple{1.0, 30, 0}, std::tuple{1.15, 200, 200}}) {
-    LimitDriverSettings s;
-    s.aggressiveness = aggressiveness;
-    ASSERT_DOUBLE_EQ(s.slide_reaction_delay_s, 0.2);
-    LimitDriver d(straight(400), false, s, m, c.steering.ratio, units::degToRad(c.steering.max_road_wheel_deg));
-    const physics::VehicleState calm = state(100, 0, 0, 0, 15, 0), rotating = state(100, 0, 0, 0, 15, 0.6);
-    input::DriverCommand before;
-    for (int t = 0; t < 500; ++t) before = d.command(view(calm, t));
-    EXPECT_NEAR(before.steer_wheel_rad, 0.0, 1e-12);
-    ASSERT_GT(before.throttle, 0.5);  // 15 m/s against a profile of 20: throttle open
-    int first_steer = -1, first_lift = -1;
-    for (int k = 0; k < 400; ++k) {
-      const input::DriverCommand cmd = d.command(view(rotating, 500 + k));
-      if (first_steer < 0 && std::abs(cmd.steer_wheel_rad) > 1e-9) first_steer = k;
-      if (first_lift < 0 && cmd.throttle < before.throttle - 1e-9) first_lift = k;
-    }
-    EXPECT_NEAR(first_steer, steer_ticks, 1) << aggressiveness;
-    EXPECT_NEAR(first_lift, lift_ticks, 1) << aggressiveness;
-  }
 }
 
 }  // namespace
