@@ -36,12 +36,19 @@ double roundSignificant(double v, int digits) {
   return std::round(v * scale) / scale;
 }
 
-double toValue(const TuneParameter& p, double u) {
+}  // namespace
+
+double parameterValue(const TuneParameter& p, double u) {
   u = std::clamp(u, 0.0, 1.0);
-  const double v = p.log_scale ? std::exp(std::log(p.lower) + u * (std::log(p.upper) - std::log(p.lower)))
-                               : p.lower + u * (p.upper - p.lower);
+  double v = p.log_scale ? std::exp(std::log(p.lower) + u * (std::log(p.upper) - std::log(p.lower)))
+                         : p.lower + u * (p.upper - p.lower);
+  // Six significant digits of a value that is zero but for the optimiser's rounding (a linear
+  // range from 0, searched to its bound) would keep that rounding: "hold_time_s": 9.75782e-20.
+  if (!p.log_scale && std::abs(v) < 1e-9 * (p.upper - p.lower)) v = 0;
   return std::clamp(roundSignificant(v, 6), p.lower, p.upper);
 }
+
+namespace {
 
 double toUnit(const TuneParameter& p, double v) {
   v = std::clamp(v, p.lower, p.upper);
@@ -133,7 +140,7 @@ struct Tuner {
   const Evaluation* next(const std::string& stage_name, const std::vector<double>& unit, bool validation) {
     const int index = int(done.size());
     std::vector<double> values;
-    for (std::size_t i = 0; i < unit.size(); ++i) values.push_back(toValue(spec.parameters[i], unit[i]));
+    for (std::size_t i = 0; i < unit.size(); ++i) values.push_back(parameterValue(spec.parameters[i], unit[i]));
     if (index < int(cached.size())) {
       const Evaluation& c = cached[index];
       if (c.stage == stage_name && c.unit_point == unit && c.values == values) {

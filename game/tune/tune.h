@@ -58,6 +58,11 @@ TuneSummary runTune(const TuneSpec& spec, const std::string& spec_text, const Tu
 
 // The spec text a tune folder holds (for --resume): DIR/spec.json.
 std::string tuneSpecPath(const std::string& out_dir);
+
+// The key's value at a point of the search's unit interval (u in [0, 1], log-spaced where the
+// parameter says so), kept to 6 significant digits and inside the bounds: what is evaluated and
+// what the tuned mode file holds.
+double parameterValue(const TuneParameter& p, double u);
 // A resumed tune's spec is read from DIR/spec.json: this gives it back the name and file of the
 // spec the tune was started with (from DIR/tune.json), so its outputs are named the same.
 void restoreSpecIdentity(TuneSpec& spec, const std::string& out_dir);

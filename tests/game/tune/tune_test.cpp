@@ -355,3 +355,18 @@ TEST(Tune, ResumeRefusesADamagedFolderNamingTheFileLineAndKey) {
 }
 
 }  // namespace
+
+// A parameter the optimiser drives to a bound of 0 is written as 0, not as the optimiser's
+// rounding kept to 6 significant digits (a tuned mode file said "hold_time_s": 9.75782e-20);
+// values away from 0 keep their 6 digits, and log-scale values their relative rounding.
+TEST(Tune, AParameterAtAZeroBoundIsZeroNotTheOptimisersRounding) {
+  game::tune::TuneParameter hold{"abs.hold_time_s", 0.0, 0.15, false, {}};
+  EXPECT_EQ(game::tune::parameterValue(hold, 6.5e-19), 0.0);
+  EXPECT_EQ(game::tune::parameterValue(hold, 0.0), 0.0);
+  EXPECT_DOUBLE_EQ(game::tune::parameterValue(hold, 0.5), 0.075);
+  EXPECT_DOUBLE_EQ(game::tune::parameterValue(hold, 1.0 / 3.0), 0.05);
+  EXPECT_DOUBLE_EQ(game::tune::parameterValue(hold, 0.123456789), 0.0185185);
+  game::tune::TuneParameter gain{"esp.beta_gain_nm_per_deg", 10.0, 1000.0, true, {}};
+  EXPECT_DOUBLE_EQ(game::tune::parameterValue(gain, 0.0), 10.0);
+  EXPECT_DOUBLE_EQ(game::tune::parameterValue(gain, 0.5), 100.0);
+}
