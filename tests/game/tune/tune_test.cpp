@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <functional>
 #include <fstream>
@@ -20,6 +21,21 @@ namespace {
 
 namespace fs = std::filesystem;
 using namespace game::tune;
+
+// The tests' second run, the 50 km/h stop on μ 1.0, driven with a mode file: its distance ratio
+// (NaN when the run does not complete, which fails any equality).
+double dryStopDistanceRatio(const std::string& mode_file) {
+  game::RunSettings rs;
+  rs.manoeuvre = "brake";
+  rs.mode = mode_file;
+  rs.mu = 1.0;
+  rs.speed_kmh = 50;
+  rs.telemetry_hz = 0;
+  game::TrackLibrary library;
+  const game::RunResult r = game::runManoeuvre(rs, library);
+  EXPECT_TRUE(r.completed) << r.failure;
+  return r.completed ? metricValue(r, "distance_ratio").value_or(std::nan("")) : std::nan("");
+}
 
 // Two ABS keys on two 50 km/h stops (about 20 m each, ~1.5 s simulated): a second of work.
 const std::string kSpec = R"({
@@ -116,17 +132,8 @@ TEST(Tune, SameResultForAnyJobsAndFromAResumedJournal) {
   // The tuned mode file is usable at once and gives the tune's own value.
   const esp::ModeSettings tuned = esp::loadMode(a.mode_file);
   EXPECT_DOUBLE_EQ(tuned.abs.slip_release * 100, a.best.values[0]);
-  game::RunSettings rs;
-  rs.manoeuvre = "brake";
-  rs.mode = a.mode_file;
-  rs.mu = 1.0;
-  rs.speed_kmh = 50;
-  rs.telemetry_hz = 0;
-  game::TrackLibrary library;
-  const game::RunResult r = game::runManoeuvre(rs, library);
-  ASSERT_TRUE(r.completed) << r.failure;
   ASSERT_EQ(a.best.terms.size(), 1u);
-  EXPECT_EQ(*metricValue(r, "distance_ratio"), a.best.terms[0].runs[1].value);
+  EXPECT_EQ(dryStopDistanceRatio(a.mode_file), a.best.terms[0].runs[1].value);
   EXPECT_TRUE(fs::exists(one / "tune.json"));
   EXPECT_TRUE(fs::exists(one / "report.html"));
 }
@@ -190,17 +197,8 @@ TEST(Tune, KeepsTheBaseModeWhenNoCandidateBeatsIt) {
   bj.erase("description");
   EXPECT_EQ(wj, bj);
   EXPECT_EQ(written.abs.pressure_drop_per_s, base.abs.pressure_drop_per_s);
-  game::RunSettings rs;
-  rs.manoeuvre = "brake";
-  rs.mode = a.mode_file;
-  rs.mu = 1.0;
-  rs.speed_kmh = 50;
-  rs.telemetry_hz = 0;
-  game::TrackLibrary library;
-  const game::RunResult r = game::runManoeuvre(rs, library);
-  ASSERT_TRUE(r.completed) << r.failure;
   ASSERT_EQ(a.baseline.terms.size(), 1u);
-  EXPECT_EQ(*metricValue(r, "distance_ratio"), a.baseline.terms[0].runs[1].value);
+  EXPECT_EQ(dryStopDistanceRatio(a.mode_file), a.baseline.terms[0].runs[1].value);
 
   // tune.json and the report say so.
   const nlohmann::json t = nlohmann::json::parse(fileText(one / "tune.json"));
