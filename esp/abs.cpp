@@ -12,7 +12,7 @@ namespace {
 // Above blend_to_mu nothing changes (the weight is exactly 0).
 void blendLowMu(AbsSettings& s, double mu) {
   const AbsLowMuSettings& l = s.low_mu;
-  const double w = std::clamp((l.blend_to_mu - mu) / (l.blend_to_mu - l.full_below_mu), 0.0, 1.0);
+  const double w = lowMuWeight(l, mu);
   if (!(w > 0)) return;
   // At full weight the low value itself (high + 1·(low − high) can miss it by a bit).
   // Every key of the law (kAbsLawKeys, the list the mode file is read with), none left out.
@@ -26,6 +26,10 @@ void blendLowMu(AbsSettings& s, double mu) {
 }
 
 }  // namespace
+
+double lowMuWeight(const AbsLowMuSettings& low, double mu) {
+  return std::clamp((low.blend_to_mu - mu) / (low.blend_to_mu - low.full_below_mu), 0.0, 1.0);
+}
 
 void Abs::setSettings(const AbsSettings& settings) {
   settings_ = settings;

@@ -32,6 +32,10 @@
 
 namespace esp {
 
+// Weight of the low-μ calibration at a friction estimate: 0 at and above blend_to_mu, 1 at and
+// below full_below_mu, linear between [-].
+double lowMuWeight(const AbsLowMuSettings& low, double mu);
+
 enum class AbsPhase : std::uint8_t { kInactive, kIncrease, kHold, kDecrease, kSlowReapply };
 
 class Abs {

@@ -69,6 +69,8 @@ class Controller {
   double engine_scale_ = 1;
   bool engine_active_ = false;
   bool braking_ = false;  // a brake was commanded at the last ECU tick
+  bool engine_floor_active_ = false;  // MSR request held between ECU ticks
+  double engine_floor_nm_ = 0;        // ... and its engine torque floor [N*m]
 
   bool started_ = false;
   double last_ecu_time_s_ = 0;

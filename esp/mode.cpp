@@ -94,6 +94,8 @@ void visitFields(ModeSettings& m, V& v) {
       l.number("full_below_mu_ratio", low.full_below_mu, 1, 0.05, 1.5);
       l.number("blend_to_mu_ratio", low.blend_to_mu, 1, 0.05, 1.5);
       visitAbsLaw(l, low);
+      l.flag("engine_drag_control", low.engine_drag_control);
+      l.number("engine_inertia_compensation_ratio", low.engine_inertia_compensation, 1, 0, 1.5);
     });
   });
   v.group("tcs", [&](V& g) {

@@ -74,18 +74,19 @@ inline constexpr auto kAbsLawKeys = std::to_array<AbsLawKey>({
     {"dive_release_share_ratio", &AbsLaw::dive_release_share, 1, 0, 1},
 });
 
-// The built-in modes' low-μ calibration (data/modes/*.json): the μ 0.4 optimum of esplab tune
-// (README "ABS law"). A law key not named here has the high-μ default.
+// The built-in modes' low-μ calibration (data/modes/*.json): the μ 0.4 and 0.1 optimum of
+// esplab tune with MSR (data/tune/abs-ice.json, README "ABS law"). A law key not named here has
+// the high-μ default.
 inline constexpr AbsLaw kLowMuAbsLaw{
-    .slip_release = 0.222161,
-    .slip_reapply = 0.135565,
-    .wheel_decel_threshold_mps2 = 8.27834,
-    .pressure_drop_per_s = 7.77616,
-    .pressure_fast_rise_per_s = 29.9301,
-    .pressure_slow_rise_per_s = 5.06982,
-    .fast_rise_fraction = 0.553945,
-    .hold_time_s = 0.1185,
-    .dive_release_share = 0.312383,
+    .slip_release = 0.290991,
+    .slip_reapply = 0.13318,
+    .wheel_decel_threshold_mps2 = 8.92006,
+    .pressure_drop_per_s = 8.93995,
+    .pressure_fast_rise_per_s = 4.60845,
+    .pressure_slow_rise_per_s = 12.8601,
+    .fast_rise_fraction = 0.448495,
+    .hold_time_s = 0.0385372,
+    .dive_release_share = 0.351583,
 };
 
 // Road-surface recognition: the ABS law a production unit switches to once its friction
@@ -97,6 +98,14 @@ struct AbsLowMuSettings : AbsLaw {
   bool enabled = true;              // off: one calibration on every surface
   double full_below_mu = 0.5;       // friction estimate at and below which these apply fully [-], 0.05..1.5
   double blend_to_mu = 0.6;         // ... and at and above which the high-μ values do [-], > full_below_mu
+  // Engine drag torque control (MSR), part of the low-μ pattern: on snow and ice the engine's
+  // drag in gear exceeds what the rear tyres can take, and holds a rear wheel in deep slip with
+  // its brake already released (ice in 4th: 40 % slip for 8 s without MSR). While ABS works a
+  // rear wheel off the throttle in gear, the engine is asked for a torque of at least zero, plus
+  // a share of the torque that turns its flywheel along with the recovering wheels (the
+  // flywheel reflected through 2nd gear is five times a wheel's own inertia).
+  bool engine_drag_control = true;
+  double engine_inertia_compensation = 0.510252;  // share of the flywheel's inertia torque [-], 0..1.5
 };
 
 // The ABS: the high-μ law (the AbsLaw base) and the rest of its calibration.

@@ -30,6 +30,11 @@ struct ActuatorDemand {
   double accel_pedal = 0;                          // [0, 1]
   std::array<double, 4> brake_factor{1, 1, 1, 1};  // [0, 1] scale of the driver's brake
   std::array<double, 4> active_brake{};            // [0, 1] brake built by the controller alone
+  // Engine drag torque control (MSR): while set, the engine ECU keeps its torque at or above
+  // engine_torque_floor_nm, so engine braking does not drag the driven wheels into a slip the
+  // brakes can no longer undo [N*m].
+  bool engine_torque_floor = false;
+  double engine_torque_floor_nm = 0;
 
   double wheelBrake(int i, double brake_pedal) const {
     const double b = brake_pedal * brake_factor[i] + active_brake[i];
@@ -54,6 +59,7 @@ struct VehicleParams {
   // a brake command with it, so it must match the car file's brake model [N*m], > 0.
   double max_brake_torque_front_nm = 4000;
   double max_brake_torque_rear_nm = 2500;
+  double engine_inertia_kgm2 = 0.20;  // engine and flywheel [kg*m^2] (MSR's inertia compensation)
 };
 
 }  // namespace esp

@@ -1,6 +1,7 @@
 #include "physics/drivetrain.h"
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 
 namespace physics {
@@ -46,6 +47,11 @@ double Drivetrain::overallRatio(int gear) const {
 double Drivetrain::effectiveThrottle(double rpm) const {
   if (rpm >= engine_.rev_limit_rpm) return 0;
   double th = state_.shift_timer_s > 0 ? 0.0 : throttle_;
+  if (min_torque_nm_ > -std::numeric_limits<double>::infinity() && rpm > 0) {
+    // The throttle at which engineTorque is the floor: th (full + tf) - tf = floor.
+    const double tf = frictionTorque(rpm);
+    th = std::max(th, std::clamp((min_torque_nm_ + tf) / (fullLoadTorque(rpm) + tf), 0.0, 1.0));
+  }
   const double idle_demand = std::clamp(0.08 + (engine_.idle_rpm - rpm) * 0.002, 0.0, 0.6);
   return std::max(th, idle_demand);
 }

@@ -4,6 +4,8 @@
 // together is within its capacity, slipping at its capacity otherwise. The rear axle, the
 // differential and the engine are solved together each step (semi-implicit), so a wheel can
 // spin up, and engine inertia and engine braking act on the rear wheels as in the real car.
+#include <limits>
+
 #include "physics/car_settings.h"
 
 namespace physics {
@@ -37,6 +39,8 @@ class Drivetrain {
 
   // Driver inputs for the next steps.
   void setThrottle(double throttle) { throttle_ = throttle; }
+  // MSR: the engine ECU opens the throttle so its torque stays at or above this [N m].
+  void setMinEngineTorque(double torque_nm) { min_torque_nm_ = torque_nm; }
   void setClutchPedal(double pedal) { clutch_pedal_ = pedal; }   // 1 = pressed (open)
   void setAutoShift(bool on) { auto_shift_ = on; }
   void setAutoClutch(bool on) { auto_clutch_ = on; }             // anti-stall and launch slip
@@ -65,6 +69,7 @@ class Drivetrain {
   DrivetrainSettings dt_;
   DrivetrainState state_;
   double throttle_ = 0;
+  double min_torque_nm_ = -std::numeric_limits<double>::infinity();
   double clutch_pedal_ = 0;
   bool auto_shift_ = true;
   bool auto_clutch_ = true;

@@ -333,6 +333,7 @@ void Vehicle::updateCustom(double h, StepClock& clock) {
     ext[k] = -fx[k] * r;
   }
   drivetrain_.setThrottle(controls_.throttle);
+  drivetrain_.setMinEngineTorque(controls_.min_engine_torque_nm);
   drivetrain_.setClutchPedal(controls_.clutch);
   const double rl_before = omega_[2], rr_before = omega_[3];
   for (int i = 0; i < 2; ++i) omega_[size_t(i)] += h * ext[size_t(i)] / wheelInertia(i);
@@ -449,6 +450,7 @@ void Vehicle::updateState(double h) {
   state_.steer_wheel_rad = controls_.steer_wheel_rad;
   state_.road_wheel_rad = roadWheelAngle(controls_.steer_wheel_rad);
   state_.engine_rpm = drivetrain_.engineRpm();
+  state_.engine_torque_nm = drivetrain_.state().engine_torque_nm;
   state_.gear = drivetrain_.state().gear;
   state_.throttle = controls_.throttle;
 }

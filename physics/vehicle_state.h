@@ -3,6 +3,7 @@
 // Bullet, so drivers, the ESP wiring and the renderer can read them without the physics world.
 // Wheel order FL, FR, RL, RR. Body frame ISO 8855: x forward, y left, z up.
 #include <array>
+#include <limits>
 
 #include "tracks/track.h"
 
@@ -13,6 +14,8 @@ struct VehicleControls {
   double throttle = 0;                    // accelerator [0, 1] (after any ESP intervention)
   std::array<double, 4> brake{};          // per-wheel brake command [0, 1] (hydraulic unit input)
   double clutch = 0;                      // clutch pedal [0, 1], 1 = open
+  // The ESP's drag-torque request (MSR): the engine's torque stays at or above this [N m].
+  double min_engine_torque_nm = -std::numeric_limits<double>::infinity();
 };
 
 struct WheelState {
@@ -52,6 +55,7 @@ struct VehicleState {
   // wheel's force feedback follows it [N m].
   double steering_axis_torque_nm = 0;
   double engine_rpm = 0;
+  double engine_torque_nm = 0;  // at the crank, after the idle controller and any MSR floor [N m]
   int gear = 0;
   double throttle = 0;
   std::array<WheelState, 4> wheels{};

@@ -62,6 +62,7 @@ TelemetrySample telemetryFromRow(const std::vector<double>& r) {
   s.yaw_rate_ref_radps = next();
   s.speed_est_kmh = next();
   s.mu_est = next();
+  s.engine_torque_nm = next();
   return s;
 }
 

@@ -11,7 +11,8 @@ std::vector<std::string> telemetryColumns() {
   for (const char* prefix : {"wheel_speed_radps_", "wheel_slip_", "wheel_load_n_", "brake_pressure_",
                              "brake_factor_", "active_brake_"})
     for (const char* wheel : w) c.push_back(std::string(prefix) + wheel);
-  for (const char* n : {"abs_flags", "tcs_flags", "esp_flags", "yaw_rate_ref_radps", "speed_est_kmh", "mu_est"})
+  for (const char* n : {"abs_flags", "tcs_flags", "esp_flags", "yaw_rate_ref_radps", "speed_est_kmh", "mu_est",
+                        "engine_torque_nm"})
     c.push_back(n);
   return c;
 }
@@ -30,6 +31,7 @@ std::vector<double> telemetryRow(const TelemetrySample& s) {
   r.push_back(s.yaw_rate_ref_radps);
   r.push_back(s.speed_est_kmh);
   r.push_back(s.mu_est);
+  r.push_back(s.engine_torque_nm);
   return r;
 }
 

@@ -38,6 +38,7 @@ struct TelemetrySample {
   double yaw_rate_ref_radps = 0;
   double speed_est_kmh = 0;
   double mu_est = 0;
+  double engine_torque_nm = 0;        // at the crank (shows the engine drag torque control) [N m]
 };
 
 // Column names of the telemetry CSV, in order, with units in the names.

@@ -48,6 +48,7 @@ esp::VehicleParams vehicleParams(const physics::CarSettings& car) {
   p.max_steer_rad = car.steering.max_road_wheel_deg * kPi / 180;
   p.max_brake_torque_front_nm = car.front.max_brake_torque_nm;
   p.max_brake_torque_rear_nm = car.rear.max_brake_torque_nm;
+  p.engine_inertia_kgm2 = car.engine.inertia_kgm2;
   // The ECU's calibration: K_us = W_f/C_f - W_r/C_r from the car's axle loads and tyres
   // (thesis eq. 2.11), as a calibration engineer would set it from a skid-pad measurement.
   const double g = units::kGravity_mps2;
@@ -134,6 +135,7 @@ bool Simulation::step(const input::DriverCommand& raw) {
   vc.steer_wheel_rad = c.steer_wheel_rad;
   vc.throttle = d.accel_pedal;
   vc.clutch = c.clutch;
+  if (d.engine_torque_floor) vc.min_engine_torque_nm = d.engine_torque_floor_nm;
   for (int i = 0; i < 4; ++i) vc.brake[size_t(i)] = d.wheelBrake(i, c.brake);
   vehicle_->setControls(vc);
   clock.lap(&physics::StepProfile::bookkeeping_s);
@@ -216,6 +218,7 @@ void Simulation::record(const input::DriverCommand& c, const esp::ActuatorDemand
   r.yaw_rate_ref_radps = t.yaw_rate_ref_radps;
   r.speed_est_kmh = t.speed_est_mps * 3.6;
   r.mu_est = t.mu_est;
+  r.engine_torque_nm = s.engine_torque_nm;
   telemetry_.push_back(r);
 }
 

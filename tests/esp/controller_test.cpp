@@ -153,3 +153,45 @@ TEST(Controller, EspActsOnOversteerAndModeSwitchKeepsEstimates) {
 }
 
 }  // namespace
+
+// The engine drag torque control (MSR) asks for an engine torque floor only while ABS works a
+// rear wheel with the driver off the throttle in gear, on low friction (here a low-μ band that
+// covers every estimate), and never when the mode turns it off.
+TEST(Controller, EngineDragTorqueControlOnlyInGearOffTheThrottleWhileAbsWorksTheRear) {
+  const VehicleParams p;
+  auto floor_seen = [&](int gear, double accel_pedal, bool msr) {
+    esp::ModeSettings mode = esp::loadMode("abs");
+    mode.abs.low_mu.full_below_mu = 1.4;
+    mode.abs.low_mu.blend_to_mu = 1.5;
+    mode.abs.low_mu.engine_drag_control = msr;
+    Controller c(p, mode, SensorSettings::ideal());
+    bool floor = false, rear_abs = false;
+    for (int tick = 0; tick < 300; ++tick) {
+      SensorFrame f;
+      f.time_s = tick * 1e-3;
+      f.brake_pedal = 1;
+      f.accel_pedal = accel_pedal;
+      f.long_accel_mps2 = -1;
+      const double v = 20 - 1.0 * f.time_s;
+      for (int i = 0; i < 4; ++i) {
+        const double r = i < 2 ? p.wheel_radius_front_m : p.wheel_radius_rear_m;
+        const double slip = i < 2 ? 0.0 : std::min(0.4, 2.0 * f.time_s);  // the rear wheels dive
+        f.wheel_speed_radps[i] = v * (1 - slip) / r;
+      }
+      f.gear = gear;
+      f.engine_rpm = gear ? f.wheel_speed_radps[2] * 4.4 * 30 / 3.14159265358979 : 800;
+      const ActuatorDemand& d = c.update(f);
+      floor = floor || d.engine_torque_floor;
+      rear_abs = rear_abs || c.telemetry().abs_active[esp::kRearLeft];
+      if (d.engine_torque_floor) {
+        EXPECT_GE(d.engine_torque_floor_nm, 0);
+      }
+    }
+    EXPECT_TRUE(rear_abs) << "the test needs ABS on the rear wheels";
+    return floor;
+  };
+  EXPECT_TRUE(floor_seen(4, 0, true));
+  EXPECT_FALSE(floor_seen(0, 0, true)) << "neutral: no engine drag to cancel";
+  EXPECT_FALSE(floor_seen(4, 0.5, true)) << "the driver's throttle already drives the wheels";
+  EXPECT_FALSE(floor_seen(4, 0, false)) << "off in the mode";
+}

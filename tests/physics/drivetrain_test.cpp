@@ -1,6 +1,7 @@
 #include "physics/drivetrain.h"
 
 #include <cmath>
+#include <limits>
 
 #include <gtest/gtest.h>
 
@@ -62,4 +63,28 @@ TEST(Drivetrain, ShiftOpensClutchThenEngagesNewGear) {
   double l = 50, r = 50;
   for (int n = 0; n < 400; ++n) d.step(1e-3, l, r, 0, 0, 1.3, 1.3);
   EXPECT_EQ(d.state().gear, 3);
+}
+
+// MSR's engine torque floor: the engine ECU opens the throttle just enough that the engine
+// delivers the floor; a throttle already above it is kept. Off (the default) the closed
+// throttle brakes the engine by its friction torque, 20 + 0.009 rpm N m (the car file).
+TEST(Drivetrain, AnEngineTorqueFloorCancelsTheEnginesDrag) {
+  const physics::CarSettings car = physics::defaultCar();
+  auto engine_torque = [&](double throttle, double floor_nm) {
+    physics::Drivetrain d(car.engine, car.drivetrain);
+    d.setAutoShift(false);
+    d.setGearImmediate(4, 3000 * kRadpsPerRpm / d.overallRatio(4));
+    d.setThrottle(throttle);
+    d.setMinEngineTorque(floor_nm);
+    const double carrier = 3000 * kRadpsPerRpm / d.overallRatio(4);
+    double l = carrier, r = carrier;
+    d.step(1e-3, l, r, 0, 0, 1.3, 1.3);
+    return d.state().engine_torque_nm;
+  };
+  const double none = -std::numeric_limits<double>::infinity();
+  EXPECT_NEAR(engine_torque(0, none), -(20 + 0.009 * 3000), 0.5);
+  EXPECT_NEAR(engine_torque(0, 0), 0, 1e-9);
+  EXPECT_NEAR(engine_torque(0, 50), 50, 1e-9);
+  const physics::Drivetrain plain(car.engine, car.drivetrain);
+  EXPECT_NEAR(engine_torque(0.5, 0), plain.engineTorque(0.5, 3000), 0.5);  // above the floor: the driver's
 }

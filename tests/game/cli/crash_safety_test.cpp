@@ -66,9 +66,11 @@ TEST(CrashSafety, KilledAndResumedBatchEqualsAnUninterruptedOne) {
   for (double t : kill_after_s) {
     const std::string args = first ? kBatch + db + " --out " + out.string()
                                    : kBatch + db + " --resume " + out.string();
-    first = !fs::exists(out);
     const Outcome o = cli_test::shell("timeout -s KILL " + std::to_string(t) + " " +
                                       cli_test::binary() + " " + args);
+    // Resume from the next invocation on once the folder exists: a second fresh --out would
+    // start a new batch in it (a new batch id) and store the first one's finished runs again.
+    first = !fs::exists(out);
     if (o.code == 137) ++killed;  // 128 + SIGKILL
     if (fs::exists(out)) expectWholeMarkers(out);
   }

@@ -67,10 +67,12 @@ TEST(Manoeuvres, AbsStopsWithinTenPercentOfThePhysicalLimitOnSnow) {
 // above 3 m/s (game/manoeuvres/brake.cpp): slip band 0.4..2 x the tyre's peak slip (12.8 % on
 // dry, 8.8 % on 0.4, 5.1 % on ice), pressure cycles, lock runs. The other bounds are this law's
 // measurements (`esplab run -m brake --mode abs --gear G --mu M`), a little rounded: ratios
-// dry 1.039/1.040/1.040 (N/2nd/4th), 0.4: 1.028/1.035/1.023, 0.1: 0.966/1.014/1.029; worst
-// wheel in band 0.96-0.97 (dry), 0.83-0.85 (0.4: the low-μ calibration cycles the wheels harder),
-// 0.73-0.78 (ice N/2nd), 0.45 (ice 4th); worst wheel's cycles 4.2-6.1/s, issue 14's >= 4/s,
-// except on ice in 4th (2.2/s: the engine's inertia on the rear wheels; NOT met); no wheel locks.
+// dry 1.039/1.040/1.040 (N/2nd/4th), 0.4: 1.037/1.023/1.034, 0.1: 0.958/0.982/0.960; worst
+// wheel in band 0.96-0.97 (dry), 0.85-0.86 (0.4: the low-μ calibration cycles the wheels harder),
+// 0.70 (ice in 2nd), 0.82-0.84 (ice N and 4th); worst wheel's cycles 4.0-9.0/s, issue 14's >= 4/s
+// on every surface and gear; no wheel locks. Ice in gear needs the engine drag torque control
+// (MSR, AbsLowMuSettings): without it the rear wheels in 4th sat at 40 % slip for 8 s with the
+// brake released (band 0.45, 2.3 cycles a second), in 2nd for 4 s near lock.
 TEST(Manoeuvres, AbsBrakeRunsMeasureSlipBandCyclesAndLocks) {
   struct Case {
     double mu;
@@ -80,8 +82,8 @@ TEST(Manoeuvres, AbsBrakeRunsMeasureSlipBandCyclesAndLocks) {
   const Case cases[] = {{1.0, 0, 0.999, 1.05, 0.90, 4.0},  {1.0, 2, 0.999, 1.05, 0.90, 4.0},
                         {1.0, 4, 0.999, 1.05, 0.90, 4.0},  {0.4, 0, 0.977, 1.05, 0.80, 4.0},
                         {0.4, 2, 0.977, 1.05, 0.80, 4.0},  {0.4, 4, 0.977, 1.05, 0.80, 4.0},
-                        {0.1, 0, 0.916, 1.10, 0.72, 4.0},  {0.1, 2, 0.916, 1.10, 0.68, 4.0},
-                        {0.1, 4, 0.916, 1.10, 0.40, 2.0}};
+                        {0.1, 0, 0.916, 1.10, 0.78, 4.0},  {0.1, 2, 0.916, 1.10, 0.68, 4.0},
+                        {0.1, 4, 0.916, 1.10, 0.78, 4.0}};
   for (const Case& c : cases) {
     game::RunSettings s;
     s.manoeuvre = "brake";
@@ -98,6 +100,37 @@ TEST(Manoeuvres, AbsBrakeRunsMeasureSlipBandCyclesAndLocks) {
     EXPECT_GE(double(r.results["abs_cycles_per_s_min"]), c.min_cycles_per_s) << "mu " << c.mu << " gear " << c.gear;
     EXPECT_LT(double(r.results["max_lock_duration_s"]), 0.02) << "mu " << c.mu << " gear " << c.gear;
   }
+}
+
+// Engine drag torque control (MSR, esp/mode.h AbsLowMuSettings). On ice (mu 0.1) in 4th the
+// closed throttle's drag, (20 + 0.009 rpm) N m x 4.40 overall ratio = about 200 N m on the rear
+// axle at 3500 rpm, is as much as both rear tyres can take (0.1 x ~7.5 kN x 0.33 m = 250 N m at
+// their peak, less past it): once a rear wheel dips past its peak the engine holds it there with
+// the brake fully released, and the ABS can do nothing. With MSR the engine is asked for no drag
+// (and part of its flywheel's inertia torque), so the wheels come back to the band and cycle.
+TEST(Manoeuvres, EngineDragTorqueControlLetsTheRearWheelsCycleOnIceInGear) {
+  auto stop = [](bool msr) {
+    esp::ModeSettings mode = esp::loadMode("abs");
+    mode.abs.low_mu.engine_drag_control = msr;
+    game::RunSettings s;
+    s.manoeuvre = "brake";
+    s.mode = "abs";
+    s.mode_settings = std::make_shared<const esp::ModeSettings>(mode);
+    s.mu = 0.1;
+    s.gear = 4;
+    s.telemetry_hz = 0;
+    const game::RunResult r = game::runManoeuvre(s, library());
+    EXPECT_TRUE(r.completed) << r.failure;
+    return r;
+  };
+  const game::RunResult off = stop(false), on = stop(true);
+  const double rear_band_off = std::min(double(off.results["slip_band_fraction_rl"]), double(off.results["slip_band_fraction_rr"]));
+  const double rear_band_on = std::min(double(on.results["slip_band_fraction_rl"]), double(on.results["slip_band_fraction_rr"]));
+  EXPECT_LT(rear_band_off, 0.6);  // measured 0.45: seconds at 25-45 % slip with no brake
+  EXPECT_LT(double(off.results["abs_cycles_per_s_rl"]), 3.0);  // measured 2.3
+  EXPECT_GT(rear_band_on, 0.78);  // measured 0.84
+  EXPECT_GE(double(on.results["abs_cycles_per_s_rl"]), 4.0);  // issue 14; measured 4.9
+  EXPECT_LT(double(on.results["distance_ratio"]), double(off.results["distance_ratio"]));
 }
 
 // A steering input during a full stop changes the heading with ABS (wheels keep rolling and
