@@ -78,15 +78,15 @@ inline constexpr auto kAbsLawKeys = std::to_array<AbsLawKey>({
 // esplab tune with MSR (data/tune/abs-ice.json, README "ABS law"). A law key not named here has
 // the high-μ default.
 inline constexpr AbsLaw kLowMuAbsLaw{
-    .slip_release = 0.290991,
-    .slip_reapply = 0.13318,
-    .wheel_decel_threshold_mps2 = 8.92006,
-    .pressure_drop_per_s = 8.93995,
-    .pressure_fast_rise_per_s = 4.60845,
-    .pressure_slow_rise_per_s = 12.8601,
-    .fast_rise_fraction = 0.448495,
-    .hold_time_s = 0.0385372,
-    .dive_release_share = 0.351583,
+    .slip_release = 0.277467,
+    .slip_reapply = 0.150817,
+    .wheel_decel_threshold_mps2 = 8.26589,
+    .pressure_drop_per_s = 10.2098,
+    .pressure_fast_rise_per_s = 4.72815,
+    .pressure_slow_rise_per_s = 8.60206,
+    .fast_rise_fraction = 0.463568,
+    .hold_time_s = 0.0420165,
+    .dive_release_share = 0.342867,
 };
 
 // Road-surface recognition: the ABS law a production unit switches to once its friction
@@ -105,7 +105,7 @@ struct AbsLowMuSettings : AbsLaw {
   // a share of the torque that turns its flywheel along with the recovering wheels (the
   // flywheel reflected through 2nd gear is five times a wheel's own inertia).
   bool engine_drag_control = true;
-  double engine_inertia_compensation = 0.510252;  // share of the flywheel's inertia torque [-], 0..1.5
+  double engine_inertia_compensation = 0.538107;  // share of the flywheel's inertia torque [-], 0..1.5
 };
 
 // The ABS: the high-μ law (the AbsLaw base) and the rest of its calibration.

@@ -31,6 +31,7 @@ std::string runLabel(const RunSettings& rs) {
   }
   if (rs.laps != 1) s += " " + std::to_string(rs.laps) + " laps";
   if (rs.find_max_speed) s += " limit search";
+  if (!rs.mode.empty()) s += " in " + rs.mode;
   return s;
 }
 
@@ -86,11 +87,12 @@ std::vector<std::size_t> Evaluator::addRuns(const RunSet& set, const std::string
           rs.car = spec_.car;
           rs.telemetry_hz = 0;  // a tune keeps numbers, not traces
           rs.wall_limit_s = settings_.run_wall_limit_s;
+          rs.mode = set.mode;  // "" = the candidate itself (runTask)
           const std::string label = runLabel(rs);
           // A run both a term and a constraint measure (the race's lap time and its β) runs once.
           std::size_t i = 0;
           while (i < runs.size() && !(runs[i].label == label && runs[i].metric == metric)) ++i;
-          if (i == runs.size()) runs.push_back({rs, label, metric});
+          if (i == runs.size()) runs.push_back({rs, label, metric, set.mode.empty() ? nullptr : &set.mode_settings});
           indices.push_back(i);
         }
   return indices;
@@ -112,15 +114,28 @@ esp::ModeSettings Evaluator::candidateMode(const std::vector<double>& values) co
 std::vector<RunOutcome> Evaluator::runTask(RunList list, const std::shared_ptr<const esp::ModeSettings>& mode,
                                            std::size_t task) const {
   const RunPlan& p = plan(list);
-  RunSettings rs = p.runs[p.simulate.at(task)].settings;
+  const RunSpec& run = p.runs[p.simulate.at(task)];
+  RunSettings rs = run.settings;
   rs.mode_settings = mode;
-  const RunResult r = runManoeuvre(rs, library_);
+  std::string mode_failure;
+  if (run.other_mode) {
+    // The candidate's values set in the run set's own mode: read back from the candidate, so a
+    // worker rank needs nothing but the candidate it was sent.
+    std::vector<std::pair<std::string, double>> set;
+    for (const TuneParameter& q : spec_.parameters) set.emplace_back(q.key, esp::modeValue(*mode, q.key));
+    try {
+      rs.mode_settings = std::make_shared<const esp::ModeSettings>(esp::withModeValues(*run.other_mode, set, rs.mode));
+    } catch (const esplab::LoadError& e) {
+      mode_failure = "mode rule in " + rs.mode + ": " + e.where() + ": " + e.reason();
+    }
+  }
+  const RunResult r = mode_failure.empty() ? runManoeuvre(rs, library_) : RunResult{};
   std::vector<RunOutcome> out;
   for (std::size_t i : p.of_task[task]) {
     RunOutcome& o = out.emplace_back();
     o.label = p.runs[i].label;
     if (!r.completed) {
-      o.failure = r.failure.empty() ? "did not complete" : r.failure;
+      o.failure = !mode_failure.empty() ? mode_failure : r.failure.empty() ? "did not complete" : r.failure;
       continue;
     }
     const std::optional<double> v = metricValue(r, p.runs[i].metric);

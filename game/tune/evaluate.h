@@ -125,6 +125,7 @@ class Evaluator {
     RunSettings settings;
     std::string label;
     std::string metric;
+    const esp::ModeSettings* other_mode = nullptr;  // the run set's own mode (RunSet::mode), in spec_
   };
   // A run list and its tasks: runs with the same label (a term and a constraint measuring one
   // run) are one simulation.

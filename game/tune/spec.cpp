@@ -123,6 +123,14 @@ const SpecCatalogue::Manoeuvre& readRuns(JsonReader& r, RunSet& runs, std::strin
     r.ignore("gears");
   }
   r.number("speed_kmh", runs.speed_kmh, 10, 300);
+  r.string("mode", runs.mode);
+  if (r.has("mode")) {
+    try {
+      runs.mode_settings = esp::loadMode(runs.mode);
+    } catch (const std::exception& e) {
+      r.fail("mode", "cannot load the mode: " + std::string(e.what()));
+    }
+  }
   if (r.has("laps") && !m->laps) r.fail("laps", "'" + m->name + "' takes no lap count");
   r.integer("laps", runs.laps, 1, 50);
   if (r.has("find_max_speed") && !m->find_max_speed)

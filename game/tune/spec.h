@@ -49,6 +49,11 @@ struct RunSet {
   double speed_kmh = 0;                   // entry speed [km/h]; 0 = the manoeuvre's default
   int laps = 1;                           // race laps
   bool find_max_speed = false;            // cone courses: the limit search (metric max_pass_speed_kmh)
+  // "" = the base mode. Else another mode (name or file) that the candidate's values are set
+  // in as well: the keys several modes share, such as the ABS's abs.low_mu law in every
+  // built-in mode, tuned where each is used (the ESP's wheel brake goes through the ABS too).
+  std::string mode;
+  esp::ModeSettings mode_settings;        // that mode as loaded (set with `mode`)
   std::size_t size() const { return tracks.size() * mu.size() * aggressiveness.size() * gears.size(); }
 };
 

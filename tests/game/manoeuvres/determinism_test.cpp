@@ -16,9 +16,9 @@ namespace {
 // below a friction estimate of 0.5 (101.8 m, the rear wheels at 4.3 pressure cycles a second
 // instead of 2.2; was 10625306245312414791), and the body-slip leak judged on measured signals
 // only (esp/estimator.cpp: it now also leaks in a straight ABS stop); then the low-μ calibration
-// tuned on snow and ice together with the engine drag torque control (data/tune/abs-ice.json;
-// 100.7 m, was 997355495907389468).
-constexpr uint64_t kBrakeStopHash = 9574917512963536696ull;
+// tuned on snow and ice together with the engine drag torque control and the skid pad laps
+// (data/tune/abs-ice.json; 102.0 m, was 997355495907389468).
+constexpr uint64_t kBrakeStopHash = 2462269145839524439ull;
 // Race stint: issue 13's limit driver (single-track feedforward + look-ahead feedback, the QSS
 // profile as its speed target, the yaw-moment feedforward) replaced the path driver on the race
 // track (was 13095620182149432219).

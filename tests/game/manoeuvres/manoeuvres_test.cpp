@@ -67,9 +67,9 @@ TEST(Manoeuvres, AbsStopsWithinTenPercentOfThePhysicalLimitOnSnow) {
 // above 3 m/s (game/manoeuvres/brake.cpp): slip band 0.4..2 x the tyre's peak slip (12.8 % on
 // dry, 8.8 % on 0.4, 5.1 % on ice), pressure cycles, lock runs. The other bounds are this law's
 // measurements (`esplab run -m brake --mode abs --gear G --mu M`), a little rounded: ratios
-// dry 1.039/1.040/1.040 (N/2nd/4th), 0.4: 1.037/1.023/1.034, 0.1: 0.958/0.982/0.960; worst
-// wheel in band 0.96-0.97 (dry), 0.85-0.86 (0.4: the low-μ calibration cycles the wheels harder),
-// 0.70 (ice in 2nd), 0.82-0.84 (ice N and 4th); worst wheel's cycles 4.0-9.0/s, issue 14's >= 4/s
+// dry 1.039/1.040/1.040 (N/2nd/4th), 0.4: 1.046/1.037/1.048, 0.1: 0.961/0.970/0.967; worst
+// wheel in band 0.96-0.97 (dry), 0.80-0.83 (0.4: the low-μ calibration cycles the wheels harder),
+// 0.79-0.84 (ice); worst wheel's cycles 4.1-9.1/s, issue 14's >= 4/s
 // on every surface and gear; no wheel locks. Ice in gear needs the engine drag torque control
 // (MSR, AbsLowMuSettings): without it the rear wheels in 4th sat at 40 % slip for 8 s with the
 // brake released (band 0.45, 2.3 cycles a second), in 2nd for 4 s near lock.
@@ -80,9 +80,9 @@ TEST(Manoeuvres, AbsBrakeRunsMeasureSlipBandCyclesAndLocks) {
     double min_ratio, max_ratio, min_band, min_cycles_per_s;
   };
   const Case cases[] = {{1.0, 0, 0.999, 1.05, 0.90, 4.0},  {1.0, 2, 0.999, 1.05, 0.90, 4.0},
-                        {1.0, 4, 0.999, 1.05, 0.90, 4.0},  {0.4, 0, 0.977, 1.05, 0.80, 4.0},
-                        {0.4, 2, 0.977, 1.05, 0.80, 4.0},  {0.4, 4, 0.977, 1.05, 0.80, 4.0},
-                        {0.1, 0, 0.916, 1.10, 0.78, 4.0},  {0.1, 2, 0.916, 1.10, 0.68, 4.0},
+                        {1.0, 4, 0.999, 1.05, 0.90, 4.0},  {0.4, 0, 0.977, 1.05, 0.78, 4.0},
+                        {0.4, 2, 0.977, 1.05, 0.78, 4.0},  {0.4, 4, 0.977, 1.05, 0.78, 4.0},
+                        {0.1, 0, 0.916, 1.10, 0.78, 4.0},  {0.1, 2, 0.916, 1.10, 0.76, 4.0},
                         {0.1, 4, 0.916, 1.10, 0.78, 4.0}};
   for (const Case& c : cases) {
     game::RunSettings s;
@@ -126,10 +126,10 @@ TEST(Manoeuvres, EngineDragTorqueControlLetsTheRearWheelsCycleOnIceInGear) {
   const game::RunResult off = stop(false), on = stop(true);
   const double rear_band_off = std::min(double(off.results["slip_band_fraction_rl"]), double(off.results["slip_band_fraction_rr"]));
   const double rear_band_on = std::min(double(on.results["slip_band_fraction_rl"]), double(on.results["slip_band_fraction_rr"]));
-  EXPECT_LT(rear_band_off, 0.6);  // measured 0.45: seconds at 25-45 % slip with no brake
-  EXPECT_LT(double(off.results["abs_cycles_per_s_rl"]), 3.0);  // measured 2.3
-  EXPECT_GT(rear_band_on, 0.78);  // measured 0.84
-  EXPECT_GE(double(on.results["abs_cycles_per_s_rl"]), 4.0);  // issue 14; measured 4.9
+  EXPECT_LT(rear_band_off, 0.6);  // measured 0.48: seconds at 25-45 % slip with no brake
+  EXPECT_LT(double(off.results["abs_cycles_per_s_rl"]), 4.0);  // measured 3.1, under issue 14's 4
+  EXPECT_GT(rear_band_on, 0.8);  // measured 0.84
+  EXPECT_GE(double(on.results["abs_cycles_per_s_rl"]), 4.0);  // issue 14; measured 5.7
   EXPECT_LT(double(on.results["distance_ratio"]), double(off.results["distance_ratio"]));
 }
 

@@ -86,6 +86,8 @@ TEST(TuneSpec, BadSpecsNameTheKeyAndTheProblem) {
       {"duplicate key", replaced(kGood, "\"base_mode\": \"abs-tcs\",", "\"base_mode\": \"abs-tcs\", \"base_mode\": \"abs\","),
        "base_mode", "duplicate key"},
       {"unknown mode", replaced(kGood, "\"abs-tcs\"", "\"turbo\""), "base_mode", "unknown mode"},
+      {"unknown mode of a run set", replaced(kGood, "\"mu\": [0.4]", "\"mode\": \"turbo\""), "objective[0].mode",
+       "cannot load the mode"},
       {"unknown algorithm", replaced(kGood, "GN_CRS2_LM", "GN_MAGIC"), "optimiser.global.algorithm", "not a global"},
       {"local algorithm as global", replaced(kGood, "GN_CRS2_LM", "LN_BOBYQA"), "optimiser.global.algorithm",
        "not a global"},

@@ -368,3 +368,49 @@ TEST(Tune, AParameterAtAZeroBoundIsZeroNotTheOptimisersRounding) {
   EXPECT_DOUBLE_EQ(game::tune::parameterValue(gain, 0.0), 10.0);
   EXPECT_DOUBLE_EQ(game::tune::parameterValue(gain, 0.5), 100.0);
 }
+
+// A run set with its own "mode" runs in that mode with the candidate's values set in it too
+// (the keys the modes share: here the low-μ law's abs.low_mu.slip_release_pct, in abs and in ice): the measured
+// value is what that mode file with the value gives, not what the base mode gives.
+TEST(Tune, ARunSetInAnotherModeRunsThatModeWithTheCandidatesValues) {
+  const std::string text = R"({
+    "base_mode": "abs",
+    "parameters": [{"key": "abs.low_mu.slip_release_pct", "min": 8, "max": 30}],
+    "objective": [
+      {"manoeuvre": "brake", "mu": [0.4], "speed_kmh": 50, "metric": "stopping_distance_m"},
+      {"manoeuvre": "brake", "mu": [0.4], "speed_kmh": 50, "mode": "ice", "metric": "stopping_distance_m"}
+    ],
+    "optimiser": {"local": {"algorithm": "LN_BOBYQA", "evaluations": 2}}
+  })";
+  const TuneSpec spec = parseTuneSpec(text, "modes.json", registryCatalogue());
+  game::TrackLibrary library;
+  Evaluator ev(spec, EvaluatorSettings{}, library);
+  Evaluation e;
+  ASSERT_TRUE(ev.evaluate({20.0}, e, nullptr));
+  ASSERT_TRUE(e.failure.empty()) << e.failure;
+  ASSERT_EQ(e.terms.size(), 2u);
+  EXPECT_NE(e.terms[1].runs[0].label.find(" in ice"), std::string::npos) << e.terms[1].runs[0].label;
+
+  auto stop_m = [&](const std::string& mode) {
+    game::RunSettings rs;
+    rs.manoeuvre = "brake";
+    rs.mu = 0.4;
+    rs.speed_kmh = 50;
+    rs.telemetry_hz = 0;
+    rs.mode_settings = std::make_shared<const esp::ModeSettings>(
+        esp::withModeValues(esp::loadMode(mode), {{"abs.low_mu.slip_release_pct", 20.0}}, mode));
+    const game::RunResult r = game::runManoeuvre(rs, library);
+    EXPECT_TRUE(r.completed) << r.failure;
+    return metricValue(r, "stopping_distance_m").value_or(std::nan(""));
+  };
+  EXPECT_EQ(e.terms[0].value, stop_m("abs"));
+  EXPECT_EQ(e.terms[1].value, stop_m("ice"));
+  EXPECT_NE(stop_m("abs"), stop_m("ice")) << "the two modes must stop apart for the test to tell them apart";
+  game::RunSettings as_filed;  // ice mode as in its file (release 29 %): the value did matter
+  as_filed.manoeuvre = "brake";
+  as_filed.mode = "ice";
+  as_filed.mu = 0.4;
+  as_filed.speed_kmh = 50;
+  as_filed.telemetry_hz = 0;
+  EXPECT_NE(e.terms[1].value, metricValue(game::runManoeuvre(as_filed, library), "stopping_distance_m").value_or(0));
+}
