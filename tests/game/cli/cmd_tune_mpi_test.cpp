@@ -40,7 +40,9 @@ std::string mpirun(int ranks) {
 }
 
 // Search and validation runs, a constraint sharing a run with the objective: both run lists and
-// a task giving two metrics. Two stops per evaluation, 1 + GLOBAL + 3 + 2 evaluations at most.
+// a task giving two metrics; a run set in another mode (a worker sets the candidate's values in
+// `ice` from the candidate it was sent). Three stops per evaluation, 1 + GLOBAL + 3 + 2
+// evaluations at most.
 const std::string kSpecText = R"({
   "description": "test: MPI equals local",
   "base_mode": "abs",
@@ -48,7 +50,8 @@ const std::string kSpecText = R"({
     {"key": "abs.slip_release_pct", "min": 8, "max": 25},
     {"key": "abs.pressure_drop_per_s", "min": 1, "max": 20, "log_scale": true}
   ],
-  "objective": [{"manoeuvre": "brake", "mu": [0.4, 1.0], "speed_kmh": SPEED, "metric": "distance_ratio"}],
+  "objective": [{"manoeuvre": "brake", "mu": [0.4, 1.0], "speed_kmh": SPEED, "metric": "distance_ratio"},
+                {"manoeuvre": "brake", "mu": [0.4], "speed_kmh": SPEED, "mode": "ice", "metric": "distance_ratio"}],
   "constraints": [{"manoeuvre": "brake", "mu": [1.0], "speed_kmh": SPEED, "metric": "max_lock_duration_s", "max": 0.2}],
   "validation": [{"manoeuvre": "brake", "mu": [0.7], "speed_kmh": SPEED, "metric": "stopping_distance_m"}],
   "optimiser": {"global": {"algorithm": "GN_CRS2_LM", "evaluations": GLOBAL},
