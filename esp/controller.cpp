@@ -1,12 +1,14 @@
 #include "esp/controller.h"
 
 #include <algorithm>
+#include <limits>
+#include <numbers>
 
 namespace esp {
 namespace {
 constexpr double kBrakingPedal = 0.02;   // brake pedal above this counts as braking [-]
 constexpr double kMsrPedal = 0.05;       // accelerator below this counts as off the throttle [-]
-constexpr double kRadpsPerRpm = 3.14159265358979323846 / 30;
+constexpr double kRadpsPerRpm = std::numbers::pi / 30;
 constexpr double kTimeTolerance = 1e-7;  // ECU schedule slack for accumulated tick time [s]
 }  // namespace
 
@@ -50,8 +52,7 @@ const ActuatorDemand& Controller::update(const SensorFrame& truth) {
   demand_.accel_pedal = engine_active_ ? truth.accel_pedal * engine_scale_ : truth.accel_pedal;
   demand_.brake_factor = brake_factor_;
   demand_.active_brake = active_brake_;
-  demand_.engine_torque_floor = engine_floor_active_;
-  demand_.engine_torque_floor_nm = engine_floor_nm_;
+  demand_.min_engine_torque_nm = min_engine_torque_nm_;
   return demand_;
 }
 
@@ -92,10 +93,10 @@ void Controller::runEcu(const SensorFrame& m, double dt) {
   // driver off the throttle in gear.
   const AbsLowMuSettings& low = mode_.abs.low_mu;
   const double low_mu_weight = low.enabled && low.engine_drag_control ? lowMuWeight(low, est.mu) : 0;
-  engine_floor_active_ = mode_.abs.enabled && low_mu_weight > 0 && m.gear != 0 &&
-                         m.accel_pedal < kMsrPedal && (abs_.active(kRearLeft) || abs_.active(kRearRight));
-  engine_floor_nm_ = 0;
-  if (engine_floor_active_) {
+  const bool msr = mode_.abs.enabled && low_mu_weight > 0 && m.gear != 0 && m.accel_pedal < kMsrPedal &&
+                   (abs_.active(kRearLeft) || abs_.active(kRearRight));
+  min_engine_torque_nm_ = -std::numeric_limits<double>::infinity();
+  if (msr) {
     // The flywheel's inertia torque I_e G alpha: the ratio G measured (engine over mean rear
     // wheel speed), alpha from the ABS's filtered rim acceleration; only while the wheels
     // recover (a dip is the brake's work).
@@ -103,8 +104,8 @@ void Controller::runEcu(const SensorFrame& m, double dt) {
     const double ratio = rear > 1 ? m.engine_rpm * kRadpsPerRpm / rear : 0;
     const double alpha = 0.5 * (est.wheel_accel_mps2[kRearLeft] + est.wheel_accel_mps2[kRearRight]) /
                          vehicle_.wheel_radius_rear_m;
-    engine_floor_nm_ = std::max(0.0, low_mu_weight * low.engine_inertia_compensation *
-                                         vehicle_.engine_inertia_kgm2 * ratio * alpha);
+    min_engine_torque_nm_ = std::max(0.0, low_mu_weight * low.engine_inertia_compensation *
+                                              vehicle_.engine_inertia_kgm2 * ratio * alpha);
   }
   engine_active_ = tcs_.engineActive() || yaw_.engineActive();
   engine_scale_ = engine_active_ ? std::min(tcs_.engineScale(), yaw_.engineScale()) : 1.0;

@@ -6,6 +6,7 @@
 // bit on every tick. Deterministic: no clocks, no global state, seeded sensor noise.
 #include <array>
 #include <cstdint>
+#include <limits>
 
 #include "esp/abs.h"
 #include "esp/estimator.h"
@@ -69,8 +70,8 @@ class Controller {
   double engine_scale_ = 1;
   bool engine_active_ = false;
   bool braking_ = false;  // a brake was commanded at the last ECU tick
-  bool engine_floor_active_ = false;  // MSR request held between ECU ticks
-  double engine_floor_nm_ = 0;        // ... and its engine torque floor [N*m]
+  // MSR's engine torque floor held between ECU ticks; -infinity = no request [N*m].
+  double min_engine_torque_nm_ = -std::numeric_limits<double>::infinity();
 
   bool started_ = false;
   double last_ecu_time_s_ = 0;

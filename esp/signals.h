@@ -4,6 +4,7 @@
 // to the left, lateral acceleration positive to the left). Wheel order: FL, FR, RL, RR.
 #include <array>
 #include <cstdint>
+#include <limits>
 
 namespace esp {
 
@@ -30,11 +31,10 @@ struct ActuatorDemand {
   double accel_pedal = 0;                          // [0, 1]
   std::array<double, 4> brake_factor{1, 1, 1, 1};  // [0, 1] scale of the driver's brake
   std::array<double, 4> active_brake{};            // [0, 1] brake built by the controller alone
-  // Engine drag torque control (MSR): while set, the engine ECU keeps its torque at or above
-  // engine_torque_floor_nm, so engine braking does not drag the driven wheels into a slip the
-  // brakes can no longer undo [N*m].
-  bool engine_torque_floor = false;
-  double engine_torque_floor_nm = 0;
+  // Engine drag torque control (MSR): the engine ECU keeps its torque at or above this, so
+  // engine braking does not drag the driven wheels into a slip the brakes can no longer undo;
+  // -infinity = no request [N*m].
+  double min_engine_torque_nm = -std::numeric_limits<double>::infinity();
 
   double wheelBrake(int i, double brake_pedal) const {
     const double b = brake_pedal * brake_factor[i] + active_brake[i];

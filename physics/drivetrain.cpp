@@ -1,8 +1,8 @@
 #include "physics/drivetrain.h"
 
 #include <algorithm>
-#include <limits>
 #include <cmath>
+#include <limits>
 
 namespace physics {
 

@@ -135,7 +135,7 @@ bool Simulation::step(const input::DriverCommand& raw) {
   vc.steer_wheel_rad = c.steer_wheel_rad;
   vc.throttle = d.accel_pedal;
   vc.clutch = c.clutch;
-  if (d.engine_torque_floor) vc.min_engine_torque_nm = d.engine_torque_floor_nm;
+  vc.min_engine_torque_nm = d.min_engine_torque_nm;
   for (int i = 0; i < 4; ++i) vc.brake[size_t(i)] = d.wheelBrake(i, c.brake);
   vehicle_->setControls(vc);
   clock.lap(&physics::StepProfile::bookkeeping_s);

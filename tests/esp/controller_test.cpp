@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 namespace {
@@ -181,10 +182,11 @@ TEST(Controller, EngineDragTorqueControlOnlyInGearOffTheThrottleWhileAbsWorksThe
       f.gear = gear;
       f.engine_rpm = gear ? f.wheel_speed_radps[2] * 4.4 * 30 / 3.14159265358979 : 800;
       const ActuatorDemand& d = c.update(f);
-      floor = floor || d.engine_torque_floor;
+      const bool requested = d.min_engine_torque_nm > -std::numeric_limits<double>::infinity();
+      floor = floor || requested;
       rear_abs = rear_abs || c.telemetry().abs_active[esp::kRearLeft];
-      if (d.engine_torque_floor) {
-        EXPECT_GE(d.engine_torque_floor_nm, 0);
+      if (requested) {
+        EXPECT_GE(d.min_engine_torque_nm, 0);
       }
     }
     EXPECT_TRUE(rear_abs) << "the test needs ABS on the rear wheels";

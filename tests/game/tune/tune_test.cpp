@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <fstream>
 #include <sstream>
 
@@ -391,26 +392,24 @@ TEST(Tune, ARunSetInAnotherModeRunsThatModeWithTheCandidatesValues) {
   ASSERT_EQ(e.terms.size(), 2u);
   EXPECT_NE(e.terms[1].runs[0].label.find(" in ice"), std::string::npos) << e.terms[1].runs[0].label;
 
-  auto stop_m = [&](const std::string& mode) {
+  // The 50 km/h stop on μ 0.4 in a mode file, with its low-μ release slip set (or as filed).
+  auto stop_m = [&](const std::string& mode, std::optional<double> release_pct) {
+    esp::ModeSettings m = esp::loadMode(mode);
+    if (release_pct) m = esp::withModeValues(m, {{"abs.low_mu.slip_release_pct", *release_pct}}, mode);
     game::RunSettings rs;
     rs.manoeuvre = "brake";
     rs.mu = 0.4;
     rs.speed_kmh = 50;
     rs.telemetry_hz = 0;
-    rs.mode_settings = std::make_shared<const esp::ModeSettings>(
-        esp::withModeValues(esp::loadMode(mode), {{"abs.low_mu.slip_release_pct", 20.0}}, mode));
+    rs.mode_settings = std::make_shared<const esp::ModeSettings>(m);
     const game::RunResult r = game::runManoeuvre(rs, library);
     EXPECT_TRUE(r.completed) << r.failure;
     return metricValue(r, "stopping_distance_m").value_or(std::nan(""));
   };
-  EXPECT_EQ(e.terms[0].value, stop_m("abs"));
-  EXPECT_EQ(e.terms[1].value, stop_m("ice"));
-  EXPECT_NE(stop_m("abs"), stop_m("ice")) << "the two modes must stop apart for the test to tell them apart";
-  game::RunSettings as_filed;  // ice mode as in its file (release 29 %): the value did matter
-  as_filed.manoeuvre = "brake";
-  as_filed.mode = "ice";
-  as_filed.mu = 0.4;
-  as_filed.speed_kmh = 50;
-  as_filed.telemetry_hz = 0;
-  EXPECT_NE(e.terms[1].value, metricValue(game::runManoeuvre(as_filed, library), "stopping_distance_m").value_or(0));
+  const double abs_at_20 = stop_m("abs", 20.0), ice_at_20 = stop_m("ice", 20.0);
+  EXPECT_EQ(e.terms[0].value, abs_at_20);
+  EXPECT_EQ(e.terms[1].value, ice_at_20);
+  EXPECT_NE(abs_at_20, ice_at_20) << "the two modes must stop apart for the test to tell them apart";
+  // Ice mode as filed (release 27.7 %) stops elsewhere: the candidate's value did reach it.
+  EXPECT_NE(e.terms[1].value, stop_m("ice", std::nullopt));
 }
