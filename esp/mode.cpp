@@ -124,6 +124,12 @@ void visitFields(ModeSettings& m, V& v) {
     g.number("brake_rise_per_s", e.brake_rise_per_s, 1, 0.1, 100);
     g.number("engine_cut_per_knm", e.engine_cut_per_knm, 1, 0, 10);
     g.flag("understeer_control", e.understeer_control);
+    g.flag("understeer_own_deadband", e.understeer_own_deadband);
+    g.number("understeer_deadband_degps", e.understeer_deadband_radps, kDegPerRad, 0, 90);
+    g.number("understeer_deadband_ratio", e.understeer_deadband_ratio, 1, 0, 2);
+    g.number("understeer_reference_lag_s", e.understeer_reference_lag_s, 1, 0, 2);
+    g.number("understeer_gain_ratio", e.understeer_gain_ratio, 1, 0, 20);
+    g.number("understeer_engine_cut_ratio", e.understeer_engine_cut_ratio, 1, 0, 1);
   });
 }
 

@@ -148,6 +148,20 @@ struct EspSettings {
   double brake_rise_per_s = 15;            // active brake slew rate up [1/s]; down is twice this
   double engine_cut_per_knm = 0.4;         // engine torque reduction per kN*m of |dM| [1/(kN*m)]
   bool understeer_control = true;          // also brake the inner rear wheel on understeer
+  // An understeer error (the car yawing less than the reference, into the turn) has its own
+  // dead-band, the two values below, instead of yaw_deadband_radps and yaw_deadband_ratio.
+  bool understeer_own_deadband = false;
+  double understeer_deadband_radps = 2 * kRadPerDeg;  // [rad/s], >= 0
+  double understeer_deadband_ratio = 0.1;             // plus this fraction of |psi_nom| [-], 0..2
+  // An understeer error is taken against the reference through a first-order lag of this time
+  // constant: the car's yaw builds up behind a quick turn-in, which is no understeer [s]; 0 = none.
+  double understeer_reference_lag_s = 0;
+  // The yaw gain on an understeer error, as a multiple of yaw_gain_nms_per_rad [-].
+  double understeer_gain_ratio = 1;
+  // engine_cut_per_knm applies to an understeer moment scaled by this [-]: 1 cuts the engine
+  // for understeer as for oversteer (slowing the car into the turn), 0 brakes the inner rear
+  // wheel alone (torque vectoring by brake, as on a corner exit under power).
+  double understeer_engine_cut_ratio = 1;
 };
 
 struct ModeSettings {

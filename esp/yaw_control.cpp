@@ -36,6 +36,7 @@ void YawControl::setSettings(const EspSettings& settings) {
 
 void YawControl::reset() {
   moment_ = 0;
+  yaw_ref_lagged_ = 0;
   state_ = SteerState::kNeutral;
   brake_ = {};
   engine_scale_ = 1;
@@ -60,25 +61,36 @@ void YawControl::update(const SensorFrame& m, const VehicleEstimate& est, double
     return;
   }
 
+  const double lag = settings_.understeer_reference_lag_s;
+  yaw_ref_lagged_ = lag > 0 ? yaw_ref_lagged_ + (yaw_ref_ - yaw_ref_lagged_) * dt / (lag + dt) : yaw_ref_;
   std::array<double, 4> target{};
   moment_ = 0;
   state_ = SteerState::kNeutral;
   if (v >= settings_.min_speed_mps && m.gear >= 0) {
-    const double deadband =
-        settings_.yaw_deadband_radps + settings_.yaw_deadband_ratio * std::abs(yaw_ref_);
+    double turn;
+    if (std::abs(m.lat_accel_mps2) > kTurnLatAccel) {
+      turn = std::copysign(1.0, m.lat_accel_mps2);
+    } else if (std::abs(yaw_ref_) > kTurnYawRate) {
+      turn = std::copysign(1.0, yaw_ref_);
+    } else {
+      turn = std::copysign(1.0, est.yaw_rate_radps);
+    }
+    // The car yawing less than the reference into the turn is understeer, which may have its
+    // own dead-band.
+    const bool under_error = (yaw_error_ > 0) == (turn > 0);
+    const bool own = under_error && settings_.understeer_own_deadband;
+    const double band = own ? settings_.understeer_deadband_radps : settings_.yaw_deadband_radps;
+    const double ratio = own ? settings_.understeer_deadband_ratio : settings_.yaw_deadband_ratio;
+    const double deadband = band + ratio * std::abs(yaw_ref_);
+    double error = yaw_error_;
+    if (under_error && settings_.understeer_reference_lag_s > 0)
+      error = turn * std::max(0.0, turn * (yaw_ref_lagged_ - est.yaw_rate_radps));
+    const double gain = settings_.yaw_gain_nms_per_rad * (under_error ? settings_.understeer_gain_ratio : 1.0);
     const double moment =
-        settings_.yaw_gain_nms_per_rad * beyond(yaw_error_, deadband) +
+        gain * beyond(error, deadband) +
         settings_.beta_gain_nm_per_rad * beyond(est.beta_rad, settings_.beta_limit_rad);
     if (std::abs(moment) >= settings_.min_moment_nm) {
       moment_ = moment;
-      double turn;
-      if (std::abs(m.lat_accel_mps2) > kTurnLatAccel) {
-        turn = std::copysign(1.0, m.lat_accel_mps2);
-      } else if (std::abs(yaw_ref_) > kTurnYawRate) {
-        turn = std::copysign(1.0, yaw_ref_);
-      } else {
-        turn = std::copysign(1.0, est.yaw_rate_radps);
-      }
       const bool oversteer = (moment > 0) != (turn > 0);
       state_ = oversteer ? SteerState::kOversteer : SteerState::kUndersteer;
       const bool left_side = moment > 0;  // braking a left wheel yaws the car left
@@ -97,7 +109,10 @@ void YawControl::update(const SensorFrame& m, const VehicleEstimate& est, double
   engine_scale_ =
       moment_ == 0
           ? 1.0
-          : std::clamp(1.0 - settings_.engine_cut_per_knm * std::abs(moment_) / 1000, 0.0, 1.0);
+          : std::clamp(1.0 - settings_.engine_cut_per_knm *
+                                 (state_ == SteerState::kUndersteer ? settings_.understeer_engine_cut_ratio : 1.0) *
+                                 std::abs(moment_) / 1000,
+                       0.0, 1.0);
 }
 
 }  // namespace esp

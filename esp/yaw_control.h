@@ -52,7 +52,7 @@ class YawControl {
  private:
   VehicleParams vehicle_;
   EspSettings settings_;
-  double yaw_ref_ = 0, yaw_error_ = 0, moment_ = 0;
+  double yaw_ref_ = 0, yaw_error_ = 0, moment_ = 0, yaw_ref_lagged_ = 0;
   SteerState state_ = SteerState::kNeutral;
   std::array<double, 4> brake_{};
   double engine_scale_ = 1;

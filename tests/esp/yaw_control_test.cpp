@@ -147,4 +147,73 @@ TEST(YawControl, BrakePressureBuildsAtTheModeRate) {
   EXPECT_NEAR(yaw.activeBrake()[esp::kFrontLeft], 0.02, 1e-12);
 }
 
+// Race mode's understeer control has its own, narrower dead-band (issue 13: the pushing driver
+// asks more steering than the front tyres give; a production ESP then brakes the inner rear).
+// runCase's reference is 0.3 rad/s; a car yawing 0.8 of it has an understeer error of
+// 0.06 rad/s, inside the oversteer dead-band of 2 deg/s + 10 % x 0.3 = 0.0649 rad/s.
+TEST(YawControl, UndersteerHasItsOwnDeadBandWhenTheModeGivesOne) {
+  EspSettings s;
+  YawControl shared(VehicleParams{}, s);
+  runCase({+1, 0.8, 0, SteerState::kNeutral}, shared);
+  EXPECT_EQ(shared.momentDemand(), 0.0);
+  s.understeer_own_deadband = true;
+  s.understeer_deadband_radps = 0.01;  // 0.01 + 10 % x 0.3 = 0.04 rad/s: 0.02 beyond
+  s.understeer_deadband_ratio = 0.1;
+  YawControl own(VehicleParams{}, s);
+  runCase({+1, 0.8, 0, SteerState::kNeutral}, own);
+  EXPECT_NEAR(own.momentDemand(), s.yaw_gain_nms_per_rad * 0.02, 1e-6);  // into the turn
+  EXPECT_EQ(own.steerState(), SteerState::kUndersteer);
+  EXPECT_GT(own.activeBrake()[esp::kRearLeft], 0.0);
+  // The oversteer side keeps the mode's dead-band: 0.06 rad/s too much yaw does nothing.
+  YawControl over(VehicleParams{}, s);
+  runCase({+1, 1.2, 0, SteerState::kNeutral}, over);
+  EXPECT_EQ(over.momentDemand(), 0.0);
+}
+
+// A car's yaw builds up behind a quick turn-in (the bicycle model's yaw response is a lag of
+// about I_z v / (a^2 C_f + b^2 C_r), 0.1-0.2 s at road speeds); the understeer error is taken
+// against the reference through a first-order lag of understeer_reference_lag_s, so a turn-in
+// is not understeer. Discretely the lagged reference after n ticks of a step is
+// 1 - (tau / (tau + dt))^n of it.
+TEST(YawControl, UndersteerIsJudgedAgainstTheLaggedReference) {
+  EspSettings s;
+  s.understeer_own_deadband = true;
+  s.understeer_deadband_radps = 0;
+  s.understeer_deadband_ratio = 0;
+  s.understeer_reference_lag_s = 0.15;
+  YawControl yaw(VehicleParams{}, s);
+  // A turn-in step: reference 0.3 rad/s at once, the car still at 0.5 of it.
+  runCase({+1, 0.5, 0, SteerState::kNeutral}, yaw, 1);
+  const double lagged1 = 0.3 * (1 - s.understeer_reference_lag_s / (s.understeer_reference_lag_s + kDt));
+  EXPECT_LT(lagged1, 0.15);  // below the car's yaw: no understeer yet
+  EXPECT_EQ(yaw.momentDemand(), 0.0);
+  // Held for 0.6 s (four time constants) it is understeer against 98 % of the reference.
+  runCase({+1, 0.5, 0, SteerState::kNeutral}, yaw, 119);
+  const double lagged = 0.3 * (1 - std::pow(s.understeer_reference_lag_s / (s.understeer_reference_lag_s + kDt), 120));
+  EXPECT_NEAR(yaw.momentDemand(), s.yaw_gain_nms_per_rad * (lagged - 0.15), 1e-6);
+  EXPECT_EQ(yaw.steerState(), SteerState::kUndersteer);
+}
+
+// Torque vectoring by brake: with understeer_engine_cut_ratio 0 an understeer moment brakes the
+// inner rear wheel and leaves the engine alone (the driver's throttle on a corner exit), while
+// an oversteer moment still cuts it; understeer_gain_ratio scales the understeer moment alone.
+TEST(YawControl, UndersteerMomentHasItsOwnGainAndEngineCut) {
+  EspSettings s;
+  s.understeer_engine_cut_ratio = 0;
+  s.understeer_gain_ratio = 2;
+  YawControl under(VehicleParams{}, s);
+  const double deadband = s.yaw_deadband_radps + s.yaw_deadband_ratio * 0.3;
+  runCase({+1, 0.4, 0, SteerState::kNeutral}, under);  // error 0.18 rad/s
+  EXPECT_EQ(under.steerState(), SteerState::kUndersteer);
+  EXPECT_NEAR(under.momentDemand(), 2 * s.yaw_gain_nms_per_rad * (0.18 - deadband), 1e-6);
+  EXPECT_GT(under.activeBrake()[esp::kRearLeft], 0.0);
+  EXPECT_EQ(under.engineScale(), 1.0);
+  EXPECT_FALSE(under.engineActive());
+  YawControl over(VehicleParams{}, s);
+  runCase({+1, 1.6, 0, SteerState::kNeutral}, over);  // error 0.18 the other way
+  EXPECT_EQ(over.steerState(), SteerState::kOversteer);
+  EXPECT_NEAR(over.momentDemand(), -s.yaw_gain_nms_per_rad * (0.18 - deadband), 1e-6);
+  EXPECT_LT(over.engineScale(), 1.0);
+}
+
 }  // namespace

@@ -21,8 +21,10 @@ namespace {
 constexpr uint64_t kBrakeStopHash = 2462269145839524439ull;
 // Race stint: issue 13's limit driver (single-track feedforward + look-ahead feedback, the QSS
 // profile as its speed target, the yaw-moment feedforward) replaced the path driver on the race
-// track (was 13095620182149432219).
-constexpr uint64_t kRaceStintHash = 4123191665012438116ull;
+// track (was 13095620182149432219); then race mode's own understeer response (dead-band, lagged
+// reference, gain and engine cut; data/tune/esp-race-push.json) for the pushing driver (was
+// 4123191665012438116).
+constexpr uint64_t kRaceStintHash = 12434400672821398291ull;
 
 TEST(Golden, BrakeStopStateHash) {
   game::TrackLibrary fresh;

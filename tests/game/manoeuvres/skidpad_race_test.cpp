@@ -107,36 +107,47 @@ TEST(Race, RealCircuitsWithinTheIssueBoundsOfTheQssLap) {
     }
 }
 
-// Issue 13's pushing driver (aggressiveness 1.15: he asks 15 % more than the measured envelope and
-// commits to it, LimitDriverSettings::push_commit_per_excess) on the race track, with the grip 2 %
-// below, at and above the driver's expectation of 1.0 (--mu): without ESP his slides grow to
+// Issue 13's pushing driver (he asks more than the measured envelope and commits to it,
+// LimitDriverSettings::push_commit_per_excess) on the race track, with the grip 2 % below, at
+// and above the driver's expectation of 1.0 (--mu). Without ESP his slides at 1.15 grow to
 // 15-16 deg of body slip; race mode's yaw control holds them near 7 deg (within its 25 deg
-// limit), without a spin. Measured (`esplab run -m race --mode M --aggressiveness 1.15 --mu MU
-// --json -`), race / abs-tcs / off: μ 0.98 83.89 (6.8°) / 83.90 (16.1°) / 83.82 s (16.1°); μ 1.00
-// 83.48 (7.0°) / 83.38 (14.7°) / 83.33 s (14.6°); μ 1.02 83.05 (6.6°) / 82.93 (14.8°) / 82.94 s
-// (15.0°). What this does not pin is the issue's lap-time margin, which is not there: race is
-// 0.01-0.15 s slower than the faster of the other two (README).
+// limit), without a spin, and its understeer response (the inner rear wheel braked when he asks
+// more steering than the front tyres give: EspSettings::understeer_own_deadband and the keys
+// after it) makes the lap faster than with abs-tcs or off. Measured (`esplab run -m race --mode M
+// --aggressiveness A --mu MU --json -`), race / abs-tcs / off at 1.15: μ 0.98 83.44 (6.6°) /
+// 83.90 (16.1°) / 83.82 s (16.1°); μ 1.00 83.00 (6.7°) / 83.38 (14.7°) / 83.33 s (14.6°); μ 1.02
+// 82.61 (7.1°) / 82.93 (14.8°) / 82.94 s (15.0°): 0.32-0.38 s ahead, held here to 0.2. At 1.08,
+// where he asks least, race leads by 0.04-0.07 s (83.87 / 83.91 / 83.94 s on μ 1.00, which this
+// checks as "ahead"); the whole sweep is in the README.
 TEST(Race, PushingDriverIsCaughtByRaceModeAcrossTwoPerCentOfGrip) {
   game::RunSettings s;
   s.manoeuvre = "race";
   s.telemetry_hz = 0;
-  s.aggressiveness = 1.15;
   auto beta_deg = [](const game::RunResult& r) {
     return std::max(std::abs(r.metrics.body_slip_max_deg), std::abs(r.metrics.body_slip_min_deg));
   };
-  for (const double mu : {0.98, 1.00, 1.02}) {
-    s.mu = mu;
+  struct Cell {
+    double aggressiveness, mu, margin_s;  // race's lap at least margin_s faster than each other mode's
+  };
+  for (const Cell& cell : {Cell{1.15, 0.98, 0.2}, Cell{1.15, 1.00, 0.2}, Cell{1.15, 1.02, 0.2}, Cell{1.08, 1.00, 0.0}}) {
+    s.aggressiveness = cell.aggressiveness;
+    s.mu = cell.mu;
     s.mode = "race";
+    const std::string where = std::to_string(cell.aggressiveness) + " mu " + std::to_string(cell.mu);
     const game::RunResult race = game::runManoeuvre(s, library());
-    ASSERT_TRUE(race.completed) << mu << ": " << race.failure;
-    EXPECT_FALSE(race.spun) << mu;
-    EXPECT_FALSE(race.results.value("cut", true)) << mu;
-    EXPECT_LE(beta_deg(race), 25.0) << mu;
+    ASSERT_TRUE(race.completed) << where << ": " << race.failure;
+    EXPECT_FALSE(race.spun) << where;
+    EXPECT_FALSE(race.results.value("cut", true)) << where;
+    EXPECT_LE(beta_deg(race), 25.0) << where;
     for (const char* other : {"abs-tcs", "off"}) {
       s.mode = other;
       const game::RunResult r = game::runManoeuvre(s, library());
-      ASSERT_TRUE(r.completed) << mu << " " << other << ": " << r.failure;
-      EXPECT_LT(beta_deg(race) + 5.0, beta_deg(r)) << mu << " " << other;
+      ASSERT_TRUE(r.completed) << where << " " << other << ": " << r.failure;
+      ASSERT_FALSE(race.laps_s.empty() || r.laps_s.empty()) << where << " " << other;
+      EXPECT_LT(race.laps_s[0] + cell.margin_s, r.laps_s[0]) << where << " " << other;
+      if (cell.aggressiveness > 1.1) {
+        EXPECT_LT(beta_deg(race) + 5.0, beta_deg(r)) << where << " " << other;
+      }
     }
   }
 }
