@@ -24,7 +24,7 @@ constexpr uint64_t kBrakeStopHash = 2462269145839524439ull;
 // track (was 13095620182149432219); then race mode's own understeer response (dead-band, lagged
 // reference, gain and engine cut; data/tune/esp-race-push.json) for the pushing driver (was
 // 4123191665012438116).
-constexpr uint64_t kRaceStintHash = 12434400672821398291ull;
+constexpr uint64_t kRaceStintHash = 6497989393056355887ull;
 
 TEST(Golden, BrakeStopStateHash) {
   game::TrackLibrary fresh;

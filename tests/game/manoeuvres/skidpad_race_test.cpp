@@ -114,10 +114,10 @@ TEST(Race, RealCircuitsWithinTheIssueBoundsOfTheQssLap) {
 // limit), without a spin, and its understeer response (the inner rear wheel braked when he asks
 // more steering than the front tyres give: EspSettings::understeer_own_deadband and the keys
 // after it) makes the lap faster than with abs-tcs or off. Measured (`esplab run -m race --mode M
-// --aggressiveness A --mu MU --json -`), race / abs-tcs / off at 1.15: μ 0.98 83.44 (6.6°) /
-// 83.90 (16.1°) / 83.82 s (16.1°); μ 1.00 83.00 (6.7°) / 83.38 (14.7°) / 83.33 s (14.6°); μ 1.02
-// 82.61 (7.1°) / 82.93 (14.8°) / 82.94 s (15.0°): 0.32-0.38 s ahead, held here to 0.2. At 1.08,
-// where he asks least, race leads by 0.04-0.07 s (83.87 / 83.91 / 83.94 s on μ 1.00, which this
+// --aggressiveness A --mu MU --json -`), race / abs-tcs / off at 1.15: μ 0.98 83.42 (6.7°) /
+// 83.90 (16.1°) / 83.82 s (16.1°); μ 1.00 83.00 (7.0°) / 83.38 (14.7°) / 83.33 s (14.6°); μ 1.02
+// 82.58 (7.1°) / 82.93 (14.8°) / 82.94 s (15.0°): 0.33-0.40 s ahead, held here to 0.2. At 1.08,
+// where he asks least, race leads by 0.05-0.07 s (83.85 / 83.91 / 83.94 s on μ 1.00, which this
 // checks as "ahead"); the whole sweep is in the README.
 TEST(Race, PushingDriverIsCaughtByRaceModeAcrossTwoPerCentOfGrip) {
   game::RunSettings s;
