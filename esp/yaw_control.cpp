@@ -83,7 +83,7 @@ void YawControl::update(const SensorFrame& m, const VehicleEstimate& est, double
     const double ratio = own ? settings_.understeer_deadband_ratio : settings_.yaw_deadband_ratio;
     const double deadband = band + ratio * std::abs(yaw_ref_);
     double error = yaw_error_;
-    if (under_error && settings_.understeer_reference_lag_s > 0)
+    if (under_error && lag > 0)
       error = turn * std::max(0.0, turn * (yaw_ref_lagged_ - est.yaw_rate_radps));
     const double gain = settings_.yaw_gain_nms_per_rad * (under_error ? settings_.understeer_gain_ratio : 1.0);
     const double moment =

@@ -183,10 +183,15 @@ TEST(YawControl, UndersteerIsJudgedAgainstTheLaggedReference) {
   s.understeer_reference_lag_s = 0.15;
   YawControl yaw(VehicleParams{}, s);
   // A turn-in step: reference 0.3 rad/s at once, the car still at 0.5 of it.
+  // After one tick the lagged reference is 0.3 x dt / (tau + dt) = 0.01 rad/s, below the car's
+  // 0.15: no understeer yet; without the lag the same tick is understeer at once.
   runCase({+1, 0.5, 0, SteerState::kNeutral}, yaw, 1);
-  const double lagged1 = 0.3 * (1 - s.understeer_reference_lag_s / (s.understeer_reference_lag_s + kDt));
-  EXPECT_LT(lagged1, 0.15);  // below the car's yaw: no understeer yet
   EXPECT_EQ(yaw.momentDemand(), 0.0);
+  EspSettings unlagged = s;
+  unlagged.understeer_reference_lag_s = 0;
+  YawControl at_once(VehicleParams{}, unlagged);
+  runCase({+1, 0.5, 0, SteerState::kNeutral}, at_once, 1);
+  EXPECT_NEAR(at_once.momentDemand(), s.yaw_gain_nms_per_rad * 0.15, 1e-6);
   // Held for 0.6 s (four time constants) it is understeer against 98 % of the reference.
   runCase({+1, 0.5, 0, SteerState::kNeutral}, yaw, 119);
   const double lagged = 0.3 * (1 - std::pow(s.understeer_reference_lag_s / (s.understeer_reference_lag_s + kDt), 120));
